@@ -1,0 +1,88 @@
+"""The aligner contract shared by every barycenter method.
+
+An :class:`Aligner` is built from plain parameters (``__init__`` only stores them) and turned loose on a
+:class:`~lfd.demos.DemoSet` with :meth:`Aligner.fit`, which validates the set once and returns an :class:`Alignment`.
+Each method lives in its own module and implements ``_fit``. The contract is the same in the time domain and after
+spatial sampling: the aligner only sees ragged position arrays (and their parameters ``t`` / ``s``).
+"""
+
+from __future__ import annotations
+
+import logging
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import final
+
+import numpy as np
+
+from lfd.demos import DemoError, DemoSet
+
+__all__ = ["Aligner", "Alignment"]
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True, eq=False)
+class Alignment:
+    """What an aligner returns.
+
+    Attributes
+    ----------
+    barycenter : array, shape (n_points, n_dims)
+        The extracted skill.
+    aligned : array, shape (n_demos, n_points, n_dims)
+        The demonstrations on the barycenter's parameter grid, in demo order.
+    method : str
+        The aligner's name (``"gmr"``, ``"dba"``, ...).
+    learned : dict
+        What the method learned: DTW paths, rigid transforms, GMR variance (n_points, n_dims, n_dims), warps, losses.
+    converged : bool
+        False when an iterative method hit its iteration limit (a warning is logged too).
+    """
+
+    barycenter: np.ndarray
+    aligned: np.ndarray
+    method: str
+    learned: dict = field(default_factory=dict)
+    converged: bool = True
+
+    @property
+    def n_points(self) -> int:
+        return self.barycenter.shape[0]
+
+
+class Aligner(ABC):
+    """Align demonstrations and compute their barycenter.
+
+    Subclasses set ``name`` and ``min_demos`` and implement :meth:`_fit`; they store their parameters in ``__init__``
+    and nothing else.
+    """
+
+    name: str = "aligner"
+    min_demos: int = 1
+
+    @final
+    def fit(self, demos: DemoSet) -> Alignment:
+        """Align ``demos`` (ragged, each (N_i, d)) and return their :class:`Alignment`."""
+        if not isinstance(demos, DemoSet):
+            raise DemoError(f"{self.name}: expected a DemoSet, got {type(demos).__name__}")
+        demos.require(self.min_demos, who=self.name)
+        alignment = self._fit(demos)
+        if not alignment.converged:
+            log.warning("%s did not converge within its iteration limit on '%s'", self.name, demos.name)
+        return alignment
+
+    @abstractmethod
+    def _fit(self, demos: DemoSet) -> Alignment: ...
+
+    def __repr__(self) -> str:
+        params = ", ".join(f"{key}={value!r}" for key, value in vars(self).items() if not key.endswith("_"))
+        return f"{type(self).__name__}({params})"
+
+
+def as_finite(values: np.ndarray, method: str, what: str) -> np.ndarray:
+    """Check that a method's output is finite; a NaN here is a bug or a degenerate input, said plainly."""
+    values = np.asarray(values, dtype=np.float64)
+    if not np.isfinite(values).all():
+        raise DemoError(f"{method}: {what} has non-finite values")
+    return values

@@ -1,0 +1,226 @@
+"""The data model: a demonstration and a ragged set of them, with the one validation path.
+
+A demonstration is a recording of one execution of a skill: times ``t`` (N,) in seconds and positions ``x`` (N, d),
+time-major. A :class:`DemoSet` holds several demonstrations of the same skill (one LASA shape, one AutoLab symbol);
+they may have different lengths N_i but must share the dimension d.
+
+Every check on user data lives here, so that an error always names the demonstration and the problem.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+__all__ = ["Demo", "DemoError", "DemoSet"]
+
+
+class DemoError(ValueError):
+    """A demonstration, or a set of them, is not usable; the message names which and why."""
+
+
+def _readonly(array: np.ndarray) -> np.ndarray:
+    array = np.ascontiguousarray(array, dtype=np.float64)
+    array.flags.writeable = False
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Demo:
+    """One demonstration.
+
+    Parameters
+    ----------
+    t : array, shape (n_samples,)
+        Sample times in seconds, non-decreasing.
+    x : array, shape (n_samples, n_dims)
+        Positions (a 1-D array is read as one dimension), in the data's unit (m for AutoLab, mm or unit box for LASA).
+    label : str
+        Name used in messages and outputs, e.g. ``"Angle/3"`` or ``"17/0"``.
+    s : array, shape (n_samples,), optional
+        Arc length of each sample when known (after spatial sampling).
+
+    The arrays are copied to contiguous, read-only float64. Construction validates: a bad demo raises
+    :class:`DemoError` naming ``label``.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    label: str = "demo"
+    s: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        t = np.asarray(self.t, dtype=np.float64)
+        x = np.asarray(self.x, dtype=np.float64)
+        if x.ndim == 1:
+            x = x[:, None]
+        where = f"demo '{self.label}'"
+        if t.ndim != 1:
+            raise DemoError(f"{where}: t must be 1-D (n_samples,), got shape {t.shape}")
+        if x.ndim != 2:
+            raise DemoError(f"{where}: x must be 2-D (n_samples, n_dims), got shape {x.shape}")
+        if x.shape[1] == 0:
+            raise DemoError(f"{where}: x has no dimensions (shape {x.shape})")
+        if t.shape[0] != x.shape[0]:
+            raise DemoError(f"{where}: t has {t.shape[0]} samples but x has {x.shape[0]}")
+        if t.shape[0] < 2:
+            raise DemoError(f"{where}: {t.shape[0]} sample(s); a demonstration needs at least 2")
+        for name, values in (("t", t), ("x", x)):
+            bad = ~np.isfinite(values)
+            if bad.any():
+                first = int(np.argwhere(bad)[0][0])
+                kind = "NaN" if np.isnan(values).any() else "infinite"
+                raise DemoError(f"{where}: {name} has {kind} values ({int(bad.sum())} entries, first at sample {first})")
+        steps = np.diff(t)
+        if (steps < 0).any():
+            first = int(np.argmax(steps < 0))
+            raise DemoError(
+                f"{where}: times are not non-decreasing (t[{first + 1}] = {t[first + 1]:g} < t[{first}] = {t[first]:g})"
+            )
+        s = None
+        if self.s is not None:
+            s = np.asarray(self.s, dtype=np.float64)
+            if s.shape != t.shape or not np.isfinite(s).all():
+                raise DemoError(f"{where}: s must be finite with the shape of t {t.shape}, got {s.shape}")
+            s = _readonly(s)
+        object.__setattr__(self, "t", _readonly(t))
+        object.__setattr__(self, "x", _readonly(x))
+        object.__setattr__(self, "s", s)
+
+    @property
+    def n_samples(self) -> int:
+        return self.x.shape[0]
+
+    @property
+    def n_dims(self) -> int:
+        return self.x.shape[1]
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1] - self.t[0])
+
+    def path_length(self) -> float:
+        """Length of the polyline through the samples, in the unit of ``x``."""
+        return float(np.linalg.norm(np.diff(self.x, axis=0), axis=1).sum())
+
+    def with_data(self, t: np.ndarray, x: np.ndarray, s: np.ndarray | None = None) -> Demo:
+        """A new demo with the same label and new samples (validated)."""
+        return replace(self, t=t, x=x, s=s)
+
+
+@dataclass(frozen=True, eq=False)
+class DemoSet(Sequence[Demo]):
+    """A ragged set of demonstrations of one skill.
+
+    Parameters
+    ----------
+    demos : sequence of Demo
+        At least one; all with the same ``n_dims``.
+    name : str
+        The group's name (shape or symbol), used in messages, outputs and as the LeRobot task.
+    truth : array, shape (n_points, n_dims), optional
+        The true path when it is known (synthetic data), for ground-truth errors.
+    meta : dict
+        Free-form facts about the source (unit, scale factor, sampling period, ...).
+    """
+
+    demos: tuple[Demo, ...]
+    name: str = "demos"
+    truth: np.ndarray | None = None
+    meta: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        demos = tuple(self.demos)
+        object.__setattr__(self, "demos", demos)
+        if not demos:
+            raise DemoError(f"set '{self.name}': no demonstrations")
+        for index, demo in enumerate(demos):
+            if not isinstance(demo, Demo):
+                raise DemoError(f"demo {index} of '{self.name}': expected a Demo, got {type(demo).__name__}")
+        dims = {demo.n_dims for demo in demos}
+        if len(dims) > 1:
+            first = demos[0].n_dims
+            other = next(i for i, demo in enumerate(demos) if demo.n_dims != first)
+            raise DemoError(
+                f"demo {other} of '{self.name}' ('{demos[other].label}'): {demos[other].n_dims} dimensions, "
+                f"but demo 0 has {first}; a set needs one dimension"
+            )
+        if self.truth is not None:
+            truth = np.asarray(self.truth, dtype=np.float64)
+            if truth.ndim != 2 or truth.shape[1] != demos[0].n_dims or not np.isfinite(truth).all():
+                raise DemoError(f"set '{self.name}': truth must be finite (n_points, {demos[0].n_dims}), got {truth.shape}")
+            object.__setattr__(self, "truth", _readonly(truth))
+
+    @classmethod
+    def from_arrays(
+        cls,
+        xs: Iterable[np.ndarray],
+        ts: Iterable[np.ndarray] | None = None,
+        name: str = "demos",
+        truth: np.ndarray | None = None,
+        meta: dict | None = None,
+    ) -> DemoSet:
+        """Build a set from position arrays (each (N_i, d)); times default to ``linspace(0, 1, N_i)``."""
+        xs = list(xs)
+        ts = [np.linspace(0.0, 1.0, len(x)) for x in xs] if ts is None else list(ts)
+        if len(ts) != len(xs):
+            raise DemoError(f"set '{name}': {len(xs)} position arrays but {len(ts)} time arrays")
+        demos = []
+        for index, (t, x) in enumerate(zip(ts, xs, strict=True)):
+            try:
+                demos.append(Demo(t=t, x=x, label=f"{name}/{index}"))
+            except DemoError as error:
+                raise DemoError(f"demo {index} of '{name}': {str(error).split(': ', 1)[1]}") from None
+        return cls(tuple(demos), name=name, truth=truth, meta=dict(meta or {}))
+
+    def __len__(self) -> int:
+        return len(self.demos)
+
+    def __iter__(self) -> Iterator[Demo]:
+        return iter(self.demos)
+
+    def __getitem__(self, index):  # noqa: ANN001 - int or slice, as Sequence
+        if isinstance(index, slice):
+            return self.replace_demos(self.demos[index])
+        return self.demos[index]
+
+    @property
+    def n_dims(self) -> int:
+        return self.demos[0].n_dims
+
+    @property
+    def lengths(self) -> list[int]:
+        return [demo.n_samples for demo in self.demos]
+
+    def where(self, index: int) -> str:
+        """How messages name demo ``index``: ``demo 3 of 'Angle'``."""
+        return f"demo {index} of '{self.name}'"
+
+    def require(self, min_demos: int = 1, who: str | None = None) -> None:
+        """Raise :class:`DemoError` unless the set has ``min_demos`` demonstrations (``who`` names the caller)."""
+        if len(self) < min_demos:
+            prefix = f"{who}: " if who else ""
+            raise DemoError(f"{prefix}set '{self.name}' has {len(self)} demonstration(s); it needs at least {min_demos}")
+
+    def replace_demos(self, demos: Sequence[Demo], **changes) -> DemoSet:
+        """The same set (name, truth, meta) with other demonstrations, e.g. after resampling."""
+        return replace(self, demos=tuple(demos), **changes)
+
+    def map(self, function, what: str = "") -> DemoSet:
+        """Apply ``function(demo) -> Demo`` to every demo; an error names the demo it came from."""
+        out = []
+        for index, demo in enumerate(self.demos):
+            try:
+                out.append(function(demo))
+            except DemoError as error:
+                raise type(error)(f"{self.where(index)} ('{demo.label}'){' ' + what if what else ''}: {error}") from None
+        return self.replace_demos(out)
+
+    def stacked(self) -> np.ndarray:
+        """Positions as one (D, N, d) array; only for sets whose demos share their length."""
+        lengths = set(self.lengths)
+        if len(lengths) != 1:
+            raise DemoError(f"set '{self.name}': demos have different lengths {sorted(lengths)}; resample them first")
+        return np.stack([demo.x for demo in self.demos])
