@@ -1,0 +1,27 @@
+"""Re-parametrization of demonstrations: spatial sampling (arc length), optimal step, uniform resampling."""
+
+from lfd.sampling.delta import OptimalDelta, optimal_delta, sampling_error
+from lfd.sampling.resample import arc_length, resample_arc_length, resample_time
+from lfd.sampling.spatial import (
+    SpatialSamples,
+    default_tolerance,
+    sample_demo,
+    sample_set,
+    spatial_sampling,
+    spatial_sampling_batch,
+)
+
+__all__ = [
+    "OptimalDelta",
+    "SpatialSamples",
+    "arc_length",
+    "default_tolerance",
+    "optimal_delta",
+    "resample_arc_length",
+    "resample_time",
+    "sample_demo",
+    "sample_set",
+    "sampling_error",
+    "spatial_sampling",
+    "spatial_sampling_batch",
+]

@@ -1,0 +1,75 @@
+"""Resampling to a fixed number of points: uniform in normalized arc length, or uniform in normalized time.
+
+Both interpolate linearly on the demonstration's polyline. They give equal-length demonstrations, which the
+Euclidean mean, the synchrony metrics and the LeRobot writer need.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd.demos import Demo, DemoError
+
+__all__ = ["arc_length", "resample_arc_length", "resample_time"]
+
+
+def _check_points(n_points: int, demo: Demo) -> int:
+    if int(n_points) != n_points or n_points < 2:
+        raise ValueError(f"demo '{demo.label}': n_points must be an integer >= 2, got {n_points!r}")
+    return int(n_points)
+
+
+def arc_length(demo: Demo) -> np.ndarray:
+    """Arc length of each sample, shape (n_samples,): ``demo.s`` when known, else the cumulative polyline length."""
+    if demo.s is not None:
+        return demo.s
+    steps = np.linalg.norm(np.diff(demo.x, axis=0), axis=1)
+    return np.concatenate([[0.0], np.cumsum(steps)])
+
+
+def _interp(grid: np.ndarray, knots: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Linear interpolation of the columns of ``values`` (n, d) at ``grid``, knots non-decreasing."""
+    return np.stack([np.interp(grid, knots, column) for column in values.T], axis=1)
+
+
+def resample_arc_length(demo: Demo, n_points: int) -> Demo:
+    """Resample ``demo`` at ``n_points`` uniform in normalized arc length.
+
+    Parameters
+    ----------
+    demo : Demo
+        Any demonstration; its arc length is ``demo.s`` when known (after spatial sampling) or the polyline's.
+    n_points : int
+        Number of output points, >= 2.
+
+    Returns
+    -------
+    Demo
+        ``x`` (n_points, n_dims) equally spaced along the path, ``s`` its arc length, ``t`` the recording's time at
+        each point. Pauses carry no arc length and vanish.
+    """
+    n_points = _check_points(n_points, demo)
+    s = arc_length(demo)
+    total = float(s[-1] - s[0])
+    if total <= 0.0:
+        raise DemoError(f"demo '{demo.label}': the path has zero length; it cannot be parametrized by arc length")
+    keep = np.concatenate([[True], np.diff(s) > 0.0])  # drop repeated positions so the knots increase strictly
+    grid = np.linspace(s[0], s[-1], n_points)
+    x = _interp(grid, s[keep], demo.x[keep])
+    t = np.interp(grid, s[keep], demo.t[keep])
+    return demo.with_data(t=t, x=x, s=grid - s[0])
+
+
+def resample_time(demo: Demo, n_points: int) -> Demo:
+    """Resample ``demo`` at ``n_points`` uniform in time from its first to its last sample.
+
+    Returns
+    -------
+    Demo
+        ``t`` (n_points,) uniform, ``x`` (n_points, n_dims) interpolated; time-parametrized, so ``s`` is None.
+    """
+    n_points = _check_points(n_points, demo)
+    if demo.duration <= 0.0:
+        raise DemoError(f"demo '{demo.label}': zero duration; it cannot be parametrized by time")
+    grid = np.linspace(demo.t[0], demo.t[-1], n_points)
+    return demo.with_data(t=grid, x=_interp(grid, demo.t, demo.x), s=None)

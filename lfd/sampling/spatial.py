@@ -1,0 +1,340 @@
+"""Spatial Sampling (SS): re-parametrize a recorded trajectory by arc length (paper Sec. III, Algorithm 1).
+
+Starting from the first sample, SS walks the linear interpolation of the recording and emits a point every time the
+chord distance from the last emitted point reaches ``delta``. With ``c`` the last output and ``j`` the current
+segment ``x[j] -> x[j+1]``:
+
+* INSERTION, ``|x[j+1] - c| > delta + tolerance``: emit the forward intersection of the sphere ``|p - c| = delta``
+  with the segment, its time linear on the segment; ``j`` stays (one long segment may hold several outputs).
+* MATCH, ``delta - tolerance <= |x[j+1] - c| <= delta + tolerance``: emit the raw sample ``x[j+1]``; ``j += 1``.
+* DELETION, ``|x[j+1] - c| < delta - tolerance``: skip the sample; ``j += 1``. Pauses vanish here.
+
+Outputs are ``delta +- tolerance`` apart, lie on the input polyline, have non-decreasing times, and ``s_k = k delta``.
+Replaying the same path with another timing law, pauses included, gives the same output: timing is gone.
+
+The kernel is compiled with numba; :func:`spatial_sampling_batch` runs many ragged demonstrations in one parallel
+call. The authors' Python script tests "is ``|a|`` zero" with an absolute tolerance of 1e-3 in data units, which
+breaks insertion for metre data at ``delta <= 1e-3``; here no such test exists: the intersection formula holds for
+any ``a`` and only a zero-length segment (which cannot reach the insertion branch) is guarded.
+
+References
+----------
+Braglia, G., Tebaldi, D., Lazzaretti, A. E., Biagiotti, L. (2025). Arc-Length-Based Warping for Robot Skill
+Synthesis from Multiple Demonstrations. IROS 2025.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from lfd.demos import Demo, DemoError, DemoSet
+
+__all__ = [
+    "SpatialSamples",
+    "default_tolerance",
+    "sample_demo",
+    "sample_set",
+    "spatial_sampling",
+    "spatial_sampling_batch",
+]
+
+
+@dataclass(frozen=True, eq=False)
+class SpatialSamples:
+    """The output of spatial sampling.
+
+    Attributes
+    ----------
+    t : array, shape (n_out,)
+        Time of each output point on the original recording, non-decreasing.
+    x : array, shape (n_out, n_dims)
+        The points, ``delta`` apart along the path.
+    s : array, shape (n_out,)
+        Arc length of each point, ``k * delta`` (the optional end point adds its own partial step).
+    delta : float
+        The step used.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    s: np.ndarray
+    delta: float
+
+    def __len__(self) -> int:
+        return self.x.shape[0]
+
+
+def default_tolerance(delta: float) -> float:
+    """The tolerance used when none is given: ``delta * 1e-3``."""
+    return delta * 1e-3
+
+
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x):  # pragma: no cover - compiled
+    """One pass of Algorithm 1; writes into ``out_t`` / ``out_x`` and returns the number of outputs."""
+    n_samples, n_dims = x.shape
+    capacity = out_t.shape[0]
+    upper_sq = (delta + tolerance) * (delta + tolerance)
+    lower_sq = (delta - tolerance) * (delta - tolerance)
+    delta_sq = delta * delta
+    for m in range(n_dims):
+        out_x[0, m] = x[0, m]
+    out_t[0] = t[0]
+    current = np.empty(n_dims)
+    for m in range(n_dims):
+        current[m] = x[0, m]
+    k = 1
+    j = 0
+    while j < n_samples - 1:
+        dist_sq = 0.0
+        for m in range(n_dims):
+            diff = x[j + 1, m] - current[m]
+            dist_sq += diff * diff
+        if dist_sq > upper_sq:
+            # INSERTION: forward intersection of the sphere |p - c| = delta with the segment x[j] -> x[j+1].
+            seg_sq = 0.0
+            a_dot_seg = 0.0
+            a_sq = 0.0
+            for m in range(n_dims):
+                seg = x[j + 1, m] - x[j, m]
+                a = current[m] - x[j, m]
+                seg_sq += seg * seg
+                a_dot_seg += a * seg
+                a_sq += a * a
+            if seg_sq == 0.0:  # a repeated sample cannot be farther than c's own segment allows; skip it
+                j += 1
+                continue
+            length = math.sqrt(seg_sq)
+            a_dot_u = a_dot_seg / length
+            disc = a_dot_u * a_dot_u - a_sq + delta_sq
+            b = a_dot_u + math.sqrt(disc) if disc > 0.0 else a_dot_u
+            if b < 0.0:
+                b = 0.0
+            elif b > length:
+                b = length
+            if k >= capacity:
+                return -1
+            ratio = b / length
+            for m in range(n_dims):
+                value = x[j, m] + ratio * (x[j + 1, m] - x[j, m])
+                out_x[k, m] = value
+                current[m] = value
+            out_t[k] = t[j] + ratio * (t[j + 1] - t[j])
+            k += 1
+        elif dist_sq >= lower_sq:
+            # MATCH: the raw sample is the next output.
+            if k >= capacity:
+                return -1
+            for m in range(n_dims):
+                out_x[k, m] = x[j + 1, m]
+                current[m] = x[j + 1, m]
+            out_t[k] = t[j + 1]
+            k += 1
+            j += 1
+        else:
+            # DELETION.
+            j += 1
+    return k
+
+
+@numba.njit(cache=True, nogil=True)
+def _polyline_length(x):  # pragma: no cover - compiled
+    total = 0.0
+    for i in range(x.shape[0] - 1):
+        step = 0.0
+        for m in range(x.shape[1]):
+            diff = x[i + 1, m] - x[i, m]
+            step += diff * diff
+        total += math.sqrt(step)
+    return total
+
+
+@numba.njit(cache=True, nogil=True)
+def _capacity(x, delta, tolerance):  # pragma: no cover - compiled
+    # Consecutive outputs lie on the polyline in order and are at least delta - tolerance apart (chord), so their
+    # number is bounded by the polyline length over that step.
+    return int(_polyline_length(x) / (delta - tolerance)) + 2
+
+
+@numba.njit(cache=True, parallel=True)
+def _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts):  # pragma: no cover
+    for i in numba.prange(offsets.shape[0] - 1):
+        start, stop = offsets[i], offsets[i + 1]
+        out_start, out_stop = out_offsets[i], out_offsets[i + 1]
+        counts[i] = _spatial_sampling_kernel(
+            t_all[start:stop], x_all[start:stop], delta, tolerance, out_t[out_start:out_stop], out_x[out_start:out_stop]
+        )
+
+
+@numba.njit(cache=True, parallel=True)
+def _batch_capacity(x_all, offsets, delta, tolerance, capacities):  # pragma: no cover - compiled
+    for i in numba.prange(offsets.shape[0] - 1):
+        capacities[i] = _capacity(x_all[offsets[i] : offsets[i + 1]], delta, tolerance)
+
+
+def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
+    try:
+        delta = float(delta)
+    except (TypeError, ValueError):
+        raise ValueError(f"delta must be a positive number, got {delta!r}") from None
+    if not math.isfinite(delta) or delta <= 0.0:
+        raise ValueError(f"delta must be positive and finite, got {delta!r}")
+    tolerance = default_tolerance(delta) if tolerance is None else float(tolerance)
+    if not math.isfinite(tolerance) or tolerance < 0.0 or tolerance >= delta:
+        raise ValueError(f"tolerance must be in [0, delta) = [0, {delta:g}), got {tolerance!r}")
+    return delta, tolerance
+
+
+def _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label) -> SpatialSamples:
+    if count < 0:  # pragma: no cover - the capacity bound is a proof, this guards the proof
+        raise RuntimeError(f"demo '{label}': spatial sampling exceeded its output bound; please report this")
+    if count < 2:
+        raise DemoError(
+            f"demo '{label}': the path ({_polyline_length(x):.6g} long, farthest point "
+            f"{np.linalg.norm(x - x[0], axis=1).max():.6g} from the start) is shorter than delta = {delta:g}; "
+            "spatial sampling would return the start point alone"
+        )
+    out_t, out_x = out_t[:count].copy(), out_x[:count].copy()
+    s = np.arange(count, dtype=np.float64) * delta
+    if include_end:
+        last = float(np.linalg.norm(x[-1] - out_x[-1]))
+        if last > tolerance:
+            out_t = np.append(out_t, t[-1])
+            out_x = np.vstack([out_x, x[-1]])
+            s = np.append(s, s[-1] + last)
+    return SpatialSamples(t=out_t, x=out_x, s=s, delta=delta)
+
+
+def _arrays(t, x, label: str) -> tuple[np.ndarray, np.ndarray]:
+    demo = Demo(t=t, x=x, label=label)  # the one validation path
+    return demo.t, demo.x
+
+
+def spatial_sampling(
+    t: np.ndarray,
+    x: np.ndarray,
+    delta: float,
+    tolerance: float | None = None,
+    include_end: bool = False,
+    label: str = "demo",
+) -> SpatialSamples:
+    """Re-sample a recording at a constant spatial step ``delta`` (Algorithm 1).
+
+    Parameters
+    ----------
+    t : array, shape (n_samples,)
+        Sample times, non-decreasing (seconds).
+    x : array, shape (n_samples, n_dims)
+        Positions (a 1-D array is one dimension).
+    delta : float
+        Spatial step, in the unit of ``x`` (m for AutoLab, unit box for scaled LASA).
+    tolerance : float, optional
+        Match tolerance ``gamma`` in the unit of ``x``, ``0 <= gamma < delta``; default ``delta * 1e-3``.
+    include_end : bool
+        Append the last sample after the trailing partial step (its ``s`` is the last ``s`` plus that step).
+    label : str
+        Names the demonstration in error messages.
+
+    Returns
+    -------
+    SpatialSamples
+        ``.t`` (K,), ``.x`` (K, n_dims), ``.s`` (K,) with ``s_k = k * delta``.
+
+    Raises
+    ------
+    DemoError
+        Bad input (NaN, fewer than 2 samples, decreasing times, mismatched lengths) or a path shorter than ``delta``.
+    ValueError
+        ``delta`` not positive and finite, or ``tolerance`` outside ``[0, delta)``.
+    """
+    delta, tolerance = _check_step(delta, tolerance)
+    t, x = _arrays(t, x, label)
+    capacity = _capacity(x, delta, tolerance)
+    out_t = np.empty(capacity)
+    out_x = np.empty((capacity, x.shape[1]))
+    count = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x)
+    return _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label)
+
+
+def spatial_sampling_batch(
+    ts: Sequence[np.ndarray],
+    xs: Sequence[np.ndarray],
+    delta: float,
+    tolerance: float | None = None,
+    include_end: bool = False,
+    labels: Sequence[str] | None = None,
+) -> list[SpatialSamples]:
+    """Spatial sampling of many ragged recordings in one compiled call, in parallel over recordings.
+
+    Parameters
+    ----------
+    ts : sequence of arrays, each shape (n_samples_i,)
+    xs : sequence of arrays, each shape (n_samples_i, n_dims)
+        All recordings share ``n_dims``.
+    delta, tolerance, include_end
+        As in :func:`spatial_sampling`.
+    labels : sequence of str, optional
+        Names of the recordings for error messages (default ``"0"``, ``"1"``, ...).
+
+    Returns
+    -------
+    list of SpatialSamples
+        One per recording, equal to :func:`spatial_sampling` on each. The number of threads is numba's
+        (``NUMBA_NUM_THREADS`` or :func:`numba.set_num_threads`).
+    """
+    delta, tolerance = _check_step(delta, tolerance)
+    ts, xs = list(ts), list(xs)
+    if len(ts) != len(xs):
+        raise ValueError(f"spatial_sampling_batch: {len(ts)} time arrays but {len(xs)} position arrays")
+    if not xs:
+        return []
+    labels = [str(i) for i in range(len(xs))] if labels is None else list(labels)
+    checked = [_arrays(t, x, label) for t, x, label in zip(ts, xs, labels, strict=True)]
+    dims = {x.shape[1] for _, x in checked}
+    if len(dims) > 1:
+        first = checked[0][1].shape[1]
+        other = next(i for i, (_, x) in enumerate(checked) if x.shape[1] != first)
+        raise DemoError(
+            f"demo '{labels[other]}': {checked[other][1].shape[1]} dimensions, but demo '{labels[0]}' has {first}"
+        )
+    lengths = np.array([x.shape[0] for _, x in checked])
+    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    t_all = np.concatenate([t for t, _ in checked])
+    x_all = np.concatenate([x for _, x in checked])
+    capacities = np.empty(len(checked), dtype=np.int64)
+    _batch_capacity(x_all, offsets, delta, tolerance, capacities)
+    out_offsets = np.concatenate([[0], np.cumsum(capacities)]).astype(np.int64)
+    out_t = np.empty(out_offsets[-1])
+    out_x = np.empty((out_offsets[-1], x_all.shape[1]))
+    counts = np.empty(len(checked), dtype=np.int64)
+    _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts)
+    return [
+        _finish(
+            t, x, out_t[out_offsets[i] : out_offsets[i + 1]], out_x[out_offsets[i] : out_offsets[i + 1]],
+            int(counts[i]), delta, tolerance, include_end, labels[i],
+        )
+        for i, (t, x) in enumerate(checked)
+    ]
+
+
+def sample_demo(demo: Demo, delta: float, tolerance: float | None = None, include_end: bool = False) -> Demo:
+    """Spatial sampling of one :class:`Demo`; the result carries ``.s`` and the SS times as ``.t``."""
+    out = spatial_sampling(demo.t, demo.x, delta, tolerance, include_end, label=demo.label)
+    return demo.with_data(t=out.t, x=out.x, s=out.s)
+
+
+def sample_set(demos: DemoSet, delta: float, tolerance: float | None = None, include_end: bool = False) -> DemoSet:
+    """Spatial sampling of every demonstration of a set, in one parallel call; errors name the demo."""
+    outs = spatial_sampling_batch(
+        [demo.t for demo in demos], [demo.x for demo in demos], delta, tolerance, include_end,
+        labels=[demo.label for demo in demos],
+    )
+    return demos.replace_demos(
+        [demo.with_data(t=out.t, x=out.x, s=out.s) for demo, out in zip(demos, outs, strict=True)],
+        meta={**demos.meta, "delta": delta},
+    )
