@@ -1,0 +1,196 @@
+"""Synthetic co-manipulation demonstrations with a known true path.
+
+Real kinesthetic recordings (AutoLab) share a path but not a timing law: people accelerate, slow down and stop.
+Here a known path ``p(s)``, ``s`` in [0, 1] its normalized arc length, is replayed by random monotone timing laws
+``s_i(t)`` with speed changes and pauses (stationary stretches at the start, the end and 1 to 3 points in between),
+sampled at a fixed period, plus Gaussian sensor noise:
+
+    x_i[k] = p(s_i(k * period)) + noise * n_k,    n_k ~ N(0, I).
+
+Because the true path is known, the error of any barycenter against it can be measured, which the paper could not
+do on recorded data (brief SPEC section 7). The path is an analytic curve or the mean shape of a LASA shape.
+
+References
+----------
+G. Braglia, D. Tebaldi, A. E. Lazzaretti and L. Biagiotti, "Arc-Length-Based Warping for Robot Skill Synthesis
+from Multiple Demonstrations", IEEE/RSJ IROS, 2025 (the AutoLab data this imitates: 17-48 % near-stationary samples).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd.demos import Demo, DemoSet
+
+__all__ = ["SYNTHETIC_PATHS", "make_comanipulation"]
+
+SYNTHETIC_PATHS = ("figure8", "spiral", "wave")
+"""Analytic paths; ``"lasa:<Shape>"`` (e.g. ``"lasa:Angle"``) takes a LASA shape's mean instead."""
+
+_SIZE = 0.1
+"""Named paths are scaled so that their largest absolute coordinate is this many metres (an A4 symbol's scale)."""
+
+_DENSE = 20001
+
+
+def _analytic(name: str) -> np.ndarray:
+    u = np.linspace(0.0, 1.0, _DENSE)
+    if name == "figure8":  # lemniscate of Gerono, open: 95 % of a turn, crossing itself at the origin
+        theta = 1.9 * np.pi * u
+        return np.column_stack([np.cos(theta), 0.5 * np.sin(2.0 * theta)])
+    if name == "spiral":  # Archimedean, two turns outwards
+        radius, theta = 0.2 + 0.8 * u, 4.0 * np.pi * u
+        return np.column_stack([radius * np.cos(theta), radius * np.sin(theta)])
+    # "wave": one and a half periods of a sine
+    return np.column_stack([2.0 * u - 1.0, 0.5 * np.sin(3.0 * np.pi * u)])
+
+
+def _arc_length(points: np.ndarray) -> np.ndarray:
+    """Normalized cumulative chord length (n,) of a polyline (n, d)."""
+    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    s = np.concatenate([[0.0], np.cumsum(steps)])
+    return s / s[-1]
+
+
+def _lasa_mean(shape: str) -> np.ndarray:
+    """Mean (1000, 2) of a LASA shape's demos, each resampled uniformly in normalized arc length."""
+    from lfd.datasets.lasa import load_lasa
+
+    grid = np.linspace(0.0, 1.0, 1000)
+    curves = []
+    for demo in load_lasa(shape, scale="unit")[0]:
+        moving = np.concatenate([[True], np.linalg.norm(np.diff(demo.x, axis=0), axis=1) > 0])
+        x = demo.x[moving]
+        s = _arc_length(x)
+        curves.append(np.column_stack([np.interp(grid, s, x[:, k]) for k in range(x.shape[1])]))
+    return np.mean(curves, axis=0)
+
+
+def _path_points(path: str | np.ndarray) -> tuple[np.ndarray, str, str]:
+    """The path as a dense polyline (n, d), its name and its unit."""
+    if isinstance(path, str):
+        if path.startswith("lasa:"):
+            points = _lasa_mean(path.removeprefix("lasa:"))
+        elif path in SYNTHETIC_PATHS:
+            points = _analytic(path)
+        else:
+            raise ValueError(f"make_comanipulation: unknown path {path!r}; use one of {SYNTHETIC_PATHS}, 'lasa:<Shape>' or an array (n, d)")
+        return points * (_SIZE / np.abs(points).max()), path, "m"
+    points = np.asarray(path, dtype=np.float64)
+    if points.ndim != 2 or points.shape[0] < 2 or points.shape[1] < 1 or not np.isfinite(points).all():
+        raise ValueError(f"make_comanipulation: a path array must be finite with shape (n_points >= 2, n_dims), got {points.shape}")
+    if np.linalg.norm(np.diff(points, axis=0), axis=1).sum() <= 0:
+        raise ValueError("make_comanipulation: the path array has zero length (all points equal)")
+    return points, "array", "path unit"
+
+
+def _timing_law(rng: np.random.Generator, n_samples: int, pause_share: float, speed_variation: float) -> np.ndarray:
+    """Normalized arc length (n_samples,) of each sample: monotone, 0 to 1, with pauses and speed changes."""
+    n_pause = round(n_samples * pause_share)
+    n_move = n_samples - n_pause
+    k = np.linspace(0.0, 1.0, n_move)
+    wobble = sum(rng.normal() * np.sin(2.0 * np.pi * rng.uniform(0.5, 3.0) * k + rng.uniform(0, 2 * np.pi)) for _ in range(3))
+    wobble /= max(np.abs(wobble).max(), 1e-12)
+    envelope = np.sin(np.pi * (np.arange(n_move) + 0.5) / n_move)  # start and end slowly, like a hand
+    speed = envelope * (1.0 + speed_variation * wobble)
+    s = np.cumsum(speed) - speed[0]
+    s /= s[-1]
+    stops = np.sort(rng.uniform(0.15, 0.85, rng.integers(1, 4)))
+    where = np.concatenate([[0], np.searchsorted(s, stops), [n_move - 1]])
+    repeats = np.ones(n_move, dtype=np.int64)
+    np.add.at(repeats, where, rng.multinomial(n_pause, rng.dirichlet(np.ones(where.size))))
+    return np.repeat(s, repeats)
+
+
+def make_comanipulation(
+    n_demos: int = 6,
+    n_samples: int = 2000,
+    path: str | np.ndarray = "figure8",
+    pause_fraction: float = 0.3,
+    speed_variation: float = 0.5,
+    noise: float = 1e-5,
+    period: float = 0.001,
+    n_truth: int = 1000,
+    seed: int | None = 0,
+) -> DemoSet:
+    """Demonstrations of one known path with random timing laws, pauses and sensor noise.
+
+    Parameters
+    ----------
+    n_demos : int
+        Number of demonstrations (>= 1).
+    n_samples : int
+        Nominal samples per demo (>= 20); each demo draws its own length uniformly in [0.75, 1.25] * n_samples,
+        so durations differ.
+    path : str or array, shape (n_points, n_dims)
+        ``"figure8"`` (open lemniscate, crosses itself), ``"spiral"``, ``"wave"``, or ``"lasa:<Shape>"`` (the mean
+        of that LASA shape's demos, resampled in arc length); named paths are scaled to a largest absolute
+        coordinate of 0.1 m. An array is a polyline used as it is, in its own unit.
+    pause_fraction : float
+        Mean share of stationary samples, in [0, 0.6); each demo draws its share uniformly in [0.5, 1.5] times this
+        (0.3 gives 15-45 %, like AutoLab's 17-48 %), split randomly between the start, the end and 1-3 stops.
+    speed_variation : float
+        Relative amplitude of the smooth random speed changes while moving, in [0, 1).
+    noise : float
+        Standard deviation of the Gaussian sensor noise added to each coordinate, in the path's unit (>= 0).
+        The default, 10 micrometres, is the order of the sample-to-sample jitter of AutoLab's Panda recordings.
+    period : float
+        Sampling period in seconds (> 0): ``t = period * arange(n_i)``.
+    n_truth : int
+        Number of points of the true path returned in ``truth`` (>= 2), uniform in arc length.
+    seed : int or None
+        Seed of the :class:`numpy.random.Generator`; equal seeds give equal data. The noise draws do not depend on
+        ``noise``, so two calls that differ only in ``noise`` share their timing laws.
+
+    Returns
+    -------
+    DemoSet
+        Named ``"synthetic-<path>"``, demos labelled ``"synthetic-<path>/i"`` with ``t`` (n_i,) and ``x``
+        (n_i, n_dims); ``truth`` (n_truth, n_dims) is the noise-free path. ``meta`` records the parameters,
+        ``unit``, ``period``, ``pause_share`` (per demo) and ``phase``: per demo the true normalized arc length
+        (n_i,) of each sample, i.e. the true warps.
+    """
+    if isinstance(n_demos, bool) or not isinstance(n_demos, (int, np.integer)) or n_demos < 1:
+        raise ValueError(f"make_comanipulation: n_demos must be an integer >= 1, got {n_demos!r}")
+    if isinstance(n_samples, bool) or not isinstance(n_samples, (int, np.integer)) or n_samples < 20:
+        raise ValueError(f"make_comanipulation: n_samples must be an integer >= 20, got {n_samples!r}")
+    if isinstance(n_truth, bool) or not isinstance(n_truth, (int, np.integer)) or n_truth < 2:
+        raise ValueError(f"make_comanipulation: n_truth must be an integer >= 2, got {n_truth!r}")
+    if not 0.0 <= pause_fraction < 0.6:
+        raise ValueError(f"make_comanipulation: pause_fraction must be in [0, 0.6), got {pause_fraction!r}")
+    if not 0.0 <= speed_variation < 1.0:
+        raise ValueError(f"make_comanipulation: speed_variation must be in [0, 1), got {speed_variation!r}")
+    if not (np.isfinite(noise) and noise >= 0.0):
+        raise ValueError(f"make_comanipulation: noise must be finite and >= 0, got {noise!r}")
+    if not (np.isfinite(period) and period > 0.0):
+        raise ValueError(f"make_comanipulation: period must be finite and > 0, got {period!r}")
+    points, path_name, unit = _path_points(path)
+    s_points = _arc_length(points)
+
+    def on_path(s: np.ndarray) -> np.ndarray:
+        return np.column_stack([np.interp(s, s_points, points[:, k]) for k in range(points.shape[1])])
+
+    rng = np.random.default_rng(seed)
+    name = f"synthetic-{path_name}"
+    demos, phases, shares = [], [], []
+    for index in range(n_demos):
+        length = round(n_samples * rng.uniform(0.75, 1.25))
+        share = pause_fraction * rng.uniform(0.5, 1.5)
+        phase = _timing_law(rng, length, share, speed_variation)
+        x = on_path(phase) + noise * rng.standard_normal((length, points.shape[1]))
+        demos.append(Demo(t=period * np.arange(length), x=x, label=f"{name}/{index}"))
+        phases.append(phase)
+        shares.append(share)
+    meta = {
+        "source": "synthetic co-manipulation (lfd.datasets.make_comanipulation)",
+        "path": path_name,
+        "unit": unit,
+        "period": period,
+        "noise": noise,
+        "pause_fraction": pause_fraction,
+        "speed_variation": speed_variation,
+        "seed": seed,
+        "pause_share": shares,
+        "phase": phases,
+    }
+    return DemoSet(tuple(demos), name=name, truth=on_path(np.linspace(0.0, 1.0, n_truth)), meta=meta)
