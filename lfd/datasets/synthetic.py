@@ -108,7 +108,7 @@ def make_comanipulation(
     path: str | np.ndarray = "figure8",
     pause_fraction: float = 0.3,
     speed_variation: float = 0.5,
-    noise: float = 1e-5,
+    noise: float = 1e-6,
     period: float = 0.001,
     n_truth: int = 1000,
     seed: int | None = 0,
@@ -133,7 +133,7 @@ def make_comanipulation(
         Relative amplitude of the smooth random speed changes while moving, in [0, 1).
     noise : float
         Standard deviation of the Gaussian sensor noise added to each coordinate, in the path's unit (>= 0).
-        The default, 10 micrometres, is the order of the sample-to-sample jitter of AutoLab's Panda recordings.
+        The default, 1 micrometre, gives steps of about 2 micrometres at rest, like AutoLab's Panda recordings.
     period : float
         Sampling period in seconds (> 0): ``t = period * arange(n_i)``.
     n_truth : int
