@@ -203,9 +203,10 @@ def test_autolab_struct_without_the_fields_or_with_wrong_shapes_is_rejected(tmp_
         load_autolab(tmp_path, symbols=4)
 
 
-def test_autolab_reads_a_file_written_in_its_layout(tmp_path):
+@pytest.mark.parametrize("data_folder", ["Panda_CoManipulation_Data", "AutoLab_CoManipulation_Data"])
+def test_autolab_reads_a_file_written_in_its_layout(tmp_path, data_folder):
     # A round trip through savemat in AutoLab's layout: pos (3, T) becomes x (T, 3), t follows Ts = 1 ms.
-    folder = tmp_path / "Panda_CoManipulation_Data" / "21"
+    folder = tmp_path / data_folder / "21"
     folder.mkdir(parents=True)
     rng = np.random.default_rng(1)
     positions = [rng.normal(size=(3, n)) for n in (7, 11)]

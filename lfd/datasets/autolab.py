@@ -3,7 +3,8 @@
 21 symbols, folders ``Panda_CoManipulation_Data/NN/symbol_data.mat`` (NN = 01..21), each a (1, 6) MATLAB struct
 array with fields ``pos``, ``vel`` (3, T) in m and m/s and ``F`` (3, T) in N, sampled at ``Ts = 0.001`` s.
 The recordings of a symbol share the path and differ in timing (speed changes and pauses). The symbols lie on a
-plane: z is constant up to about a millimetre of noise; the loader keeps it as the third column.
+plane: z is constant up to about a millimetre of noise; the loader keeps it as the third column. (The dataset's
+README calls the folder ``AutoLab_CoManipulation_Data``; that name is accepted too.)
 
 The data is not bundled: get it from https://github.com/AutoLabModena/AutoLab-Co-Manipulation-Dataset (MIT licence)
 and put its ``Panda_CoManipulation_Data`` folder under ``datasets/autolab/`` (see ``datasets/autolab.md``).
@@ -31,6 +32,7 @@ AUTOLAB_PERIOD = 0.001
 """Sampling period of the AutoLab recordings, in seconds."""
 
 _FOLDER = "Panda_CoManipulation_Data"
+_OTHER_FOLDER = "AutoLab_CoManipulation_Data"  # the name the dataset's README gives to the same folder
 _FILE = "symbol_data.mat"
 _FIELDS = ("pos", "vel", "F")
 _HOW_TO_GET = (
@@ -50,8 +52,9 @@ def _default_root() -> Path:
 
 def _data_folder(root: Path) -> Path:
     """The ``Panda_CoManipulation_Data`` folder: ``root`` itself or its child of that name."""
-    if (root / _FOLDER).is_dir():
-        return root / _FOLDER
+    for name in (_FOLDER, _OTHER_FOLDER):
+        if (root / name).is_dir():
+            return root / name
     if root.is_dir() and any((folder / _FILE).is_file() for folder in root.iterdir() if folder.is_dir()):
         return root
     raise DatasetNotFoundError(f"AutoLab: no {_FOLDER} folder at {root.resolve()}; {_HOW_TO_GET}")
