@@ -46,6 +46,11 @@ class Alignment:
     learned: dict = field(default_factory=dict)
     converged: bool = True
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "barycenter", np.asarray(self.barycenter, dtype=np.float64))
+        object.__setattr__(self, "aligned", np.asarray(self.aligned, dtype=np.float64))
+        object.__setattr__(self, "converged", bool(self.converged))
+
     @property
     def n_points(self) -> int:
         return self.barycenter.shape[0]
@@ -67,7 +72,13 @@ class Aligner(ABC):
         if not isinstance(demos, DemoSet):
             raise DemoError(f"{self.name}: expected a DemoSet, got {type(demos).__name__}")
         demos.require(self.min_demos, who=self.name)
-        alignment = self._fit(demos)
+        try:
+            alignment = self._fit(demos)
+        except DemoError as error:
+            if str(error).startswith(f"{self.name}: "):
+                raise
+            raise DemoError(f"{self.name}: {error}") from None
+        _check_output(alignment, demos, self.name)
         if not alignment.converged:
             log.warning("%s did not converge within its iteration limit on '%s'", self.name, demos.name)
         return alignment
@@ -78,6 +89,18 @@ class Aligner(ABC):
     def __repr__(self) -> str:
         params = ", ".join(f"{key}={value!r}" for key, value in vars(self).items() if not key.endswith("_"))
         return f"{type(self).__name__}({params})"
+
+
+def _check_output(alignment: Alignment, demos: DemoSet, method: str) -> None:
+    """The contract every aligner's output keeps: shapes (M, d) and (D, M, d), finite values."""
+    barycenter, aligned = alignment.barycenter, alignment.aligned
+    n_demos, n_dims = len(demos), demos.n_dims
+    if barycenter.ndim != 2 or barycenter.shape[1] != n_dims:
+        raise DemoError(f"{method}: barycenter has shape {barycenter.shape}, expected (n_points, {n_dims})")
+    if aligned.shape != (n_demos, *barycenter.shape):
+        raise DemoError(f"{method}: aligned demos have shape {aligned.shape}, expected {(n_demos, *barycenter.shape)}")
+    as_finite(barycenter, method, "the barycenter")
+    as_finite(aligned, method, "the aligned demos")
 
 
 def as_finite(values: np.ndarray, method: str, what: str) -> np.ndarray:

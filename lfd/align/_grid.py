@@ -1,0 +1,106 @@
+"""Shared plumbing of the aligners: the demos' parameter, a common grid, and warping along a DTW path.
+
+A demonstration is parametrized by normalized arc length when it carries ``s`` (after spatial sampling) and by
+normalized time otherwise, so every method works the same in both domains. Methods that need equal lengths resample
+each demo on its own normalized parameter to a common number of points (:func:`common_grid`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from lfd.demos import Demo, DemoError, DemoSet
+from lfd.sampling import arc_length, resample_arc_length, resample_time
+
+__all__ = ["PARAMETERS", "common_grid", "domain", "normalized_parameter", "warp_onto"]
+
+#: The parameters a demo can be read on: ``"auto"`` is arc length when every demo carries ``s``, else time.
+PARAMETERS = ("auto", "time", "arc_length")
+
+
+def domain(demos: DemoSet, parameter: str = "auto") -> str:
+    """Resolve ``parameter`` for a set: ``"time"`` or ``"arc_length"``.
+
+    ``"auto"`` gives arc length when every demo carries ``s`` and time when none does; a set that mixes both is an
+    error naming the first demo that differs.
+    """
+    if parameter not in PARAMETERS:
+        raise ValueError(f"parameter must be one of {PARAMETERS}, got {parameter!r}")
+    if parameter != "auto":
+        return parameter
+    has_s = [demo.s is not None for demo in demos]
+    if all(has_s):
+        return "arc_length"
+    if any(has_s):
+        other = has_s.index(not has_s[0])
+        raise DemoError(
+            f"{demos.where(other)}: {'carries' if has_s[other] else 'lacks'} an arc length (s) but demo 0 "
+            f"{'does' if has_s[0] else 'does not'}; spatially sample the whole set or none of it"
+        )
+    return "time"
+
+
+def normalized_parameter(demo: Demo, parameter: str) -> np.ndarray:
+    """The demo's parameter scaled to [0, 1], shape (n_samples,).
+
+    Parameters
+    ----------
+    demo : Demo
+    parameter : {"time", "arc_length"}
+        Normalized time ``(t - t0) / (tN - t0)``, or normalized arc length (``demo.s`` when known, else the
+        cumulative polyline length).
+    """
+    if parameter == "time":
+        values, what = demo.t, "zero duration; it cannot be parametrized by time"
+    elif parameter == "arc_length":
+        values, what = arc_length(demo), "the path has zero length; it cannot be parametrized by arc length"
+    else:
+        raise ValueError(f"parameter must be 'time' or 'arc_length', got {parameter!r}")
+    span = float(values[-1] - values[0])
+    if span <= 0.0:
+        raise DemoError(f"demo '{demo.label}': {what}")
+    return (values - values[0]) / span
+
+
+def common_grid(demos: DemoSet, n_points: int | None = None, parameter: str = "auto") -> np.ndarray:
+    """Every demo resampled to ``n_points`` uniform in its own normalized parameter.
+
+    Parameters
+    ----------
+    demos : DemoSet
+        Ragged, each (N_i, d).
+    n_points : int, optional
+        Common length; None keeps the longest demo's length.
+    parameter : {"auto", "time", "arc_length"}
+        See :func:`domain`.
+
+    Returns
+    -------
+    array, shape (n_demos, n_points, n_dims)
+    """
+    n_points = max(demos.lengths) if n_points is None else n_points
+    resample = resample_arc_length if domain(demos, parameter) == "arc_length" else resample_time
+    return demos.map(lambda demo: resample(demo, n_points), what="resampling to a common grid").stacked()
+
+
+def warp_onto(path: np.ndarray, values: np.ndarray, n_reference: int) -> np.ndarray:
+    """A series carried onto a reference's index along a DTW path: the mean of the samples matched to each index.
+
+    Parameters
+    ----------
+    path : array of int, shape (n_pairs, 2)
+        DTW path as ``(reference index, series index)`` pairs, covering every reference index.
+    values : array, shape (n_samples, n_dims)
+        The series.
+    n_reference : int
+        Length of the reference.
+
+    Returns
+    -------
+    array, shape (n_reference, n_dims)
+    """
+    path = np.asarray(path, dtype=np.intp)
+    counts = np.bincount(path[:, 0], minlength=n_reference)
+    matched = values[path[:, 1]]
+    sums = np.stack([np.bincount(path[:, 0], weights=column, minlength=n_reference) for column in matched.T], axis=1)
+    return sums / counts[:, None]

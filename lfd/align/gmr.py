@@ -1,0 +1,183 @@
+"""GMR: a Gaussian mixture on ``[phase, x]`` and Gaussian mixture regression of ``x`` given the phase.
+
+All demos' rows ``[phase, x]`` are stacked and fitted with scikit-learn's ``BayesianGaussianMixture`` in the
+authors' settings; the barycenter is the conditional mean of ``x`` at ``n_points`` phases in [0, 1], and its
+conditional covariance comes back too. The phase decides the method: normalized time (TIME/GMR), normalized arc
+length (SS/GMR), or the normalized index of the matched sample of a reference demo along a DTW path (DTW/GMR).
+
+Regression (per component k with weight pi_k, mean (mu_p, mu_x), covariance blocks S_pp, S_px, S_xx):
+``h_k(p) ~ pi_k N(p; mu_p, S_pp)``, ``m_k(p) = mu_x + S_xp (p - mu_p) / S_pp``, ``C_k = S_xx - S_xp S_px / S_pp``;
+``mean(p) = sum_k h_k m_k`` and ``cov(p) = sum_k h_k (C_k + m_k m_k^T) - mean mean^T``.
+
+References
+----------
+Calinon, S., Guenter, F., & Billard, A. (2007). On learning, representing, and generalizing a task in a humanoid
+robot. *IEEE Transactions on Systems, Man, and Cybernetics, Part B* 37(2), 286-298.
+"""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+from scipy.special import logsumexp
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.mixture import BayesianGaussianMixture
+from tslearn.metrics import dtw_path
+
+from lfd.align._grid import domain, normalized_parameter, warp_onto
+from lfd.align.base import Aligner, Alignment
+from lfd.demos import DemoError, DemoSet
+
+__all__ = ["GMR", "regress"]
+
+PHASES = ("auto", "time", "arc_length", "dtw")
+
+
+def regress(
+    weights: np.ndarray, means: np.ndarray, covariances: np.ndarray, phases: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Gaussian mixture regression of the outputs given a scalar input (the first coordinate).
+
+    Parameters
+    ----------
+    weights : array, shape (n_components,)
+    means : array, shape (n_components, 1 + n_dims)
+        Input first, outputs after.
+    covariances : array, shape (n_components, 1 + n_dims, 1 + n_dims)
+    phases : array, shape (n_points,)
+
+    Returns
+    -------
+    mean : array, shape (n_points, n_dims)
+    covariance : array, shape (n_points, n_dims, n_dims)
+    """
+    var_p = covariances[:, 0, 0]  # (K,)
+    cov_xp = covariances[:, 1:, 0]  # (K, d)
+    offset = phases[:, None] - means[None, :, 0]  # (n, K)
+    with np.errstate(divide="ignore"):
+        log_h = np.log(weights)[None, :] - 0.5 * (np.log(2 * np.pi * var_p)[None, :] + offset**2 / var_p[None, :])
+    h = np.exp(log_h - logsumexp(log_h, axis=1, keepdims=True))  # (n, K)
+    m = means[None, :, 1:] + offset[:, :, None] * (cov_xp / var_p[:, None])[None]  # (n, K, d)
+    c = covariances[:, 1:, 1:] - np.einsum("ki,kj->kij", cov_xp, cov_xp) / var_p[:, None, None]  # (K, d, d)
+    mean = np.einsum("nk,nkd->nd", h, m)
+    second = np.einsum("nk,kij->nij", h, c) + np.einsum("nk,nki,nkj->nij", h, m, m)
+    return mean, second - np.einsum("ni,nj->nij", mean, mean)
+
+
+class GMR(Aligner):
+    """GMM / GMR barycenter on a phase grid.
+
+    Parameters
+    ----------
+    phase : {"auto", "time", "arc_length", "dtw"}
+        ``"auto"`` is arc length when every demo carries ``s`` (after spatial sampling), else time. ``"dtw"`` warps
+        every demo onto demo ``reference`` with ``tslearn.metrics.dtw_path`` (DTW/GMR).
+    reference : int
+        Reference demo of the DTW phase (recording 0 unless chosen otherwise).
+    n_components : int
+        GMM components G (5 in the paper).
+    n_points : int
+        Phase grid of the regression (150 in the authors' scripts).
+    max_iter, weight_concentration_prior, covariance_type, init_params, random_state
+        ``BayesianGaussianMixture`` settings; the defaults are the authors' (max_iter=150, prior 0.01, "full",
+        "kmeans", random_state=0).
+
+    Notes
+    -----
+    ``learned`` holds ``covariance`` (n_points, n_dims, n_dims), the conditional covariance along the barycenter;
+    ``phase_grid`` (n_points,); ``phase`` (the one used); the mixture's ``weights``, ``means``, ``covariances``;
+    with the DTW phase also ``paths`` ((n_pairs, 2) pairs (reference index, demo index)). ``aligned`` is each demo
+    interpolated at the grid phases on its own phase. ``converged`` is the mixture's.
+    """
+
+    name = "gmr"
+    min_demos = 1
+
+    def __init__(
+        self,
+        phase: str = "auto",
+        reference: int = 0,
+        n_components: int = 5,
+        n_points: int = 150,
+        max_iter: int = 150,
+        weight_concentration_prior: float = 0.01,
+        covariance_type: str = "full",
+        init_params: str = "kmeans",
+        random_state: int | None = 0,
+    ) -> None:
+        self.phase = phase
+        self.reference = reference
+        self.n_components = n_components
+        self.n_points = n_points
+        self.max_iter = max_iter
+        self.weight_concentration_prior = weight_concentration_prior
+        self.covariance_type = covariance_type
+        self.init_params = init_params
+        self.random_state = random_state
+
+    def _phases(self, demos: DemoSet) -> tuple[str, list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
+        """Each demo as (phase (n_i,), positions (n_i, d)), and the DTW paths when used."""
+        if self.phase not in PHASES:
+            raise ValueError(f"{self.name}: phase must be one of {PHASES}, got {self.phase!r}")
+        if self.phase != "dtw":
+            phase = domain(demos, self.phase)
+            phases = []
+            for index, demo in enumerate(demos):
+                try:
+                    phases.append(normalized_parameter(demo, phase))
+                except DemoError as error:
+                    raise DemoError(f"{demos.where(index)}: {str(error).split(': ', 1)[1]}") from None
+            return phase, phases, [demo.x for demo in demos], []
+        if not 0 <= self.reference < len(demos):
+            raise DemoError(f"set '{demos.name}' has {len(demos)} demos; reference {self.reference} does not exist")
+        reference = demos[self.reference].x
+        size = len(reference)
+        paths = [np.asarray(dtw_path(reference, demo.x)[0], dtype=np.intp) for demo in demos]
+        warped = [warp_onto(path, demo.x, size) for path, demo in zip(paths, demos, strict=True)]
+        return "dtw", [np.linspace(0.0, 1.0, size)] * len(demos), warped, paths
+
+    def _fit(self, demos: DemoSet) -> Alignment:
+        phase, phases, positions, paths = self._phases(demos)
+        rows = np.concatenate([np.column_stack([p, x]) for p, x in zip(phases, positions, strict=True)])
+        mixture = BayesianGaussianMixture(
+            n_components=self.n_components,
+            covariance_type=self.covariance_type,
+            init_params=self.init_params,
+            max_iter=self.max_iter,
+            weight_concentration_prior=self.weight_concentration_prior,
+            random_state=self.random_state,
+        )
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
+            mixture.fit(rows)
+        covariances = _full_covariances(mixture, rows.shape[1])
+        grid = np.linspace(0.0, 1.0, self.n_points)
+        barycenter, covariance = regress(mixture.weights_, mixture.means_, covariances, grid)
+        aligned = np.stack(
+            [np.column_stack([np.interp(grid, p, col) for col in x.T]) for p, x in zip(phases, positions, strict=True)]
+        )
+        learned = {
+            "covariance": covariance,
+            "phase_grid": grid,
+            "phase": phase,
+            "weights": mixture.weights_,
+            "means": mixture.means_,
+            "covariances": covariances,
+        }
+        if paths:
+            learned["paths"] = paths
+        return Alignment(barycenter, aligned, self.name, learned, converged=bool(mixture.converged_))
+
+
+def _full_covariances(mixture: BayesianGaussianMixture, n_features: int) -> np.ndarray:
+    """The mixture's covariances as (n_components, n_features, n_features) whatever its covariance_type."""
+    covariances = mixture.covariances_
+    kind = mixture.covariance_type
+    if kind == "full":
+        return covariances
+    if kind == "tied":
+        return np.broadcast_to(covariances, (mixture.n_components, n_features, n_features)).copy()
+    if kind == "diag":
+        return np.stack([np.diag(row) for row in covariances])
+    return covariances[:, None, None] * np.eye(n_features)[None]  # spherical
