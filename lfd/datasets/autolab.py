@@ -136,7 +136,7 @@ def load_autolab(root: str | os.PathLike | None = None, symbols: Iterable[int | 
     if symbols is None:
         names = sorted(path.name for path in folder.iterdir() if (path / _FILE).is_file())
     else:
-        symbols = [symbols] if isinstance(symbols, (int, str)) else list(symbols)
+        symbols = [symbols] if isinstance(symbols, (int, str, np.integer)) else list(symbols)
         names = [_folder_name(symbol) for symbol in symbols]
     sets = []
     for name in names:
