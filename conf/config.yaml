@@ -1,0 +1,39 @@
+# lfd: one pipeline, load -> resample -> align -> metrics, over every group of the dataset.
+#   lfd                                   # LASA, spatial sampling, GMR
+#   lfd dataset=autolab resample=time align=dba
+#   lfd -m experiment=t2                  # a paper comparison, as a sweep (joblib launcher)
+defaults:
+  - _self_
+  - dataset: lasa
+  - resample: ss
+  - align: gmr
+  - metrics: alignment
+  - pipeline: null
+  - experiment: null
+  - override hydra/launcher: joblib
+
+# set by the experiment presets; a column of every metrics row, read by lfd-report
+experiment_id: null
+# the pipeline's name in tables (e.g. "SS/GMR"); null: "<TIME|SS>/<METHOD>"
+label: null
+# extra _target_ prefixes allowed besides lfd. (your own stages: ["my_lab.stages."])
+allowed_targets: []
+
+runner:
+  n_jobs: 1        # groups in parallel processes (keep 1 when the launcher already runs jobs in parallel)
+  threads: null    # cap BLAS/OpenMP/torch threads per process (1 in parallel sweeps on few cores)
+  progress: true
+
+hydra:
+  job:
+    chdir: false
+  callbacks:
+    refuse_existing_output:
+      _target_: lfd.cli.RefuseExistingOutput
+  launcher:
+    n_jobs: 2
+  run:
+    dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+  sweep:
+    dir: multirun/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
+    subdir: ${hydra.job.num}

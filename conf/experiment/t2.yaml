@@ -1,0 +1,13 @@
+# @package _global_
+# T2 (paper Table II, Fig. 5): synchrony of six barycenter methods on LASA, time vs arc length (delta = 0.02)
+#   lfd -m experiment=t2
+defaults:
+  - override /dataset: lasa
+experiment_id: t2
+runner:
+  threads: 1
+hydra:
+  sweeper:
+    params:
+      resample: time,ss
+      align: gmr,euclidean,dba,softdtw,dtwgi,dtan

@@ -1,0 +1,8 @@
+# run time per trajectory of DTW, cDTW, FastDTW and SS (paper Table I)
+runtime:
+  _target_: lfd.pipeline.RunTimes
+  deltas: [0.001, 0.01]
+  band: 0.1
+  fastdtw_radius: 1
+  min_seconds: 0.05
+  dims: null

@@ -1,0 +1,8 @@
+# @package _global_
+# SS*/GMR (paper Fig. 7b): each recording's optimal delta (d_H* = 4 mm), GMR on normalized arc length
+defaults:
+  - override /resample: ss_optimal
+  - override /align: gmr
+align:
+  phase: arc_length
+label: SS*/GMR

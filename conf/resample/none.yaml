@@ -1,0 +1,2 @@
+# the recordings as they are (time domain)
+_target_: lfd.pipeline.NoResample

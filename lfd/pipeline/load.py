@@ -1,0 +1,136 @@
+"""Load stages: each returns the groups of demonstrations a run works on (one DemoSet per shape or symbol).
+
+A load stage is a plain callable ``stage() -> list[DemoSet]``; it checks what it can (a dataset root that is missing)
+when it is built, so that a bad path stops a run before any work starts, with the loader's own message.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from lfd.demos import DemoSet
+
+__all__ = ["LoadAutolab", "LoadLasa", "LoadLerobot", "LoadSynthetic"]
+
+
+def _names(values: str | Sequence[str] | None) -> list[str] | None:
+    if values is None:
+        return None
+    if isinstance(values, str | int):
+        return [str(values)]
+    return [str(value) for value in values]
+
+
+class LoadLasa:
+    """The LASA handwriting shapes (:func:`lfd.datasets.load_lasa`), one group per shape.
+
+    Parameters
+    ----------
+    shapes : str or list of str, optional
+        Shape names; all 30 when omitted.
+    scale : {"unit", None}
+        ``"unit"`` scales each shape into the unit box (the paper's ``delta = 0.02`` assumes it).
+    """
+
+    name = "lasa"
+
+    def __init__(self, shapes: str | Sequence[str] | None = None, scale: str | None = "unit") -> None:
+        self.shapes = _names(shapes)
+        self.scale = scale
+
+    def __call__(self) -> list[DemoSet]:
+        from lfd.datasets import load_lasa
+
+        return load_lasa(self.shapes, scale=self.scale)
+
+
+class LoadAutolab:
+    """The AutoLab co-manipulation symbols (:func:`lfd.datasets.load_autolab`), one group per symbol.
+
+    Parameters
+    ----------
+    root : str, optional
+        Folder holding ``Panda_CoManipulation_Data/NN/symbol_data.mat`` (the loader's default when omitted:
+        ``$LFD_AUTOLAB_ROOT`` or ``datasets/autolab``). A folder that is missing stops the stage's construction.
+    symbols : str or list of str, optional
+        Symbols such as ``"17"``; every symbol found when omitted.
+    """
+
+    name = "autolab"
+
+    def __init__(self, root: str | None = None, symbols: str | Sequence[str] | None = None) -> None:
+        self.root = None if root is None else str(root)
+        self.symbols = _names(symbols)
+        if self.root is not None and not Path(self.root).is_dir():
+            self()  # the loader says what is missing and where to get it
+
+    def __call__(self) -> list[DemoSet]:
+        from lfd.datasets import load_autolab
+
+        return load_autolab(self.root, symbols=self.symbols)
+
+
+class LoadSynthetic:
+    """Synthetic co-manipulation groups with a known true path (:func:`lfd.datasets.make_comanipulation`).
+
+    Parameters
+    ----------
+    n_sets : int
+        Number of groups, drawn with seeds ``seed, seed + 1, ...``.
+    n_demos : int
+        Demonstrations per group.
+    seed : int
+        Seed of the first group.
+    **options
+        Passed to :func:`~lfd.datasets.make_comanipulation` (noise, pauses, ...).
+    """
+
+    name = "synthetic"
+
+    def __init__(self, n_sets: int = 1, n_demos: int = 6, seed: int = 0, **options: Any) -> None:
+        self.n_sets = int(n_sets)
+        self.n_demos = int(n_demos)
+        self.seed = int(seed)
+        self.options = dict(options)
+
+    def __call__(self) -> list[DemoSet]:
+        from lfd.datasets import make_comanipulation
+
+        groups = []
+        for index in range(self.n_sets):
+            demos = make_comanipulation(n_demos=self.n_demos, seed=self.seed + index, **self.options)
+            if self.n_sets > 1:
+                demos = demos.replace_demos(demos.demos, name=f"{demos.name}-{self.seed + index}")
+            groups.append(demos)
+        return groups
+
+
+class LoadLerobot:
+    """The episodes of a LeRobot dataset (:func:`lfd.datasets.load_lerobot`), grouped as the loader groups them.
+
+    Parameters
+    ----------
+    repo_id : str
+        The dataset's id, e.g. ``"lfd/lasa-angle"``.
+    root : str, optional
+        Local copy of the dataset.
+    **options
+        Passed to :func:`~lfd.datasets.load_lerobot` (which features hold the positions, ...).
+    """
+
+    name = "lerobot"
+
+    def __init__(self, repo_id: str, root: str | None = None, **options: Any) -> None:
+        self.repo_id = repo_id
+        self.root = None if root is None else str(root)
+        self.options = dict(options)
+        if self.root is not None and not Path(self.root).is_dir():
+            raise FileNotFoundError(f"LeRobot dataset '{repo_id}': root folder {self.root} does not exist")
+
+    def __call__(self) -> list[DemoSet]:
+        from lfd.datasets import load_lerobot
+
+        loaded = load_lerobot(self.repo_id, root=self.root, **self.options)
+        return [loaded] if isinstance(loaded, DemoSet) else list(loaded)

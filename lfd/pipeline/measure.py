@@ -1,0 +1,140 @@
+"""Metrics stages: what a run records about each group, one flat dict per group (a row of ``metrics.csv``).
+
+A metrics stage is a callable ``stage(alignment, demos) -> dict[str, float]``; ``demos`` is the set the aligner saw
+(after resampling) and ``alignment`` its :class:`~lfd.align.Alignment`, or None in a run without an align stage.
+
+References
+----------
+M. Müller, "Dynamic Time Warping", in *Information Retrieval for Music and Motion*, Springer, 2007 (DTW);
+H. Sakoe and S. Chiba, "Dynamic programming algorithm optimization for spoken word recognition", IEEE TASSP 1978
+(cDTW); S. Salvador and P. Chan, "Toward accurate dynamic time warping in linear time and space", IDA 2007 (FastDTW).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from lfd.demos import DemoSet
+
+__all__ = ["AlignmentMetrics", "RunTimes"]
+
+
+class AlignmentMetrics:
+    """Synchrony and geometry of an alignment (:func:`lfd.metrics.alignment_metrics`), ground truth where known.
+
+    Parameters
+    ----------
+    names : list of str, optional
+        Keep only these metrics (all when omitted).
+    """
+
+    name = "alignment"
+
+    def __init__(self, names: Sequence[str] | None = None) -> None:
+        self.names = None if names is None else [str(name) for name in names]
+
+    def __call__(self, alignment, demos: DemoSet) -> dict[str, float]:
+        from lfd.metrics import alignment_metrics
+
+        if alignment is None:
+            raise ValueError("alignment metrics need an align stage")
+        values = alignment_metrics(alignment, demos, truth=demos.truth)
+        if self.names is not None:
+            values = {key: values[key] for key in self.names if key in values}
+        return {key: float(value) for key, value in values.items()}
+
+
+def _seconds(function: Callable[[], object], min_total: float) -> float:
+    """Mean wall time of ``function`` in seconds, repeated until ``min_total`` seconds have passed (at least once)."""
+    runs, start = 0, time.perf_counter()
+    while True:
+        function()
+        runs += 1
+        elapsed = time.perf_counter() - start
+        if elapsed >= min_total:
+            return elapsed / runs
+
+
+class RunTimes:
+    """Run time per trajectory of DTW, cDTW, FastDTW and spatial sampling, measured side by side (paper Table I).
+
+    Each demonstration ``i`` is warped against demonstration ``i + 1`` (cyclically) by the DTW variants and spatially
+    sampled on its own; every method runs once on a short curve first, so compilation is not timed.
+
+    Parameters
+    ----------
+    deltas : list of float
+        Spatial sampling steps to time (data unit), e.g. ``[0.001, 0.01]`` m.
+    band : float
+        Sakoe-Chiba radius of cDTW as a fraction of the longer series.
+    fastdtw_radius : int
+        FastDTW's radius.
+    min_seconds : float
+        Each timing repeats its call until this long has passed, and reports the mean.
+    dims : list of int, optional
+        Coordinates to use (the paper's analysis is on 1-D signals); all when omitted.
+    """
+
+    name = "runtime"
+
+    def __init__(
+        self,
+        deltas: Sequence[float] = (0.001, 0.01),
+        band: float = 0.1,
+        fastdtw_radius: int = 1,
+        min_seconds: float = 0.05,
+        dims: Sequence[int] | None = None,
+    ) -> None:
+        self.deltas = [float(delta) for delta in deltas]
+        self.band = float(band)
+        self.fastdtw_radius = int(fastdtw_radius)
+        self.min_seconds = float(min_seconds)
+        self.dims = None if dims is None else [int(dim) for dim in dims]
+
+    def methods(self) -> dict[str, Callable]:
+        """Name -> ``function(t_a, x_a, x_b)`` for every timed method."""
+        from fastdtw import fastdtw
+        from scipy.spatial.distance import euclidean
+        from tslearn.metrics import dtw
+
+        from lfd.sampling import spatial_sampling
+
+        def cdtw(t_a, x_a, x_b):
+            radius = max(1, int(round(self.band * max(len(x_a), len(x_b)))))
+            return dtw(x_a, x_b, global_constraint="sakoe_chiba", sakoe_chiba_radius=radius)
+
+        methods = {
+            "dtw": lambda t_a, x_a, x_b: dtw(x_a, x_b),
+            "cdtw": cdtw,
+            "fastdtw": lambda t_a, x_a, x_b: fastdtw(x_a, x_b, radius=self.fastdtw_radius, dist=euclidean),
+        }
+        for delta in self.deltas:
+            methods[f"ss_{delta:g}"] = lambda t_a, x_a, x_b, delta=delta: spatial_sampling(t_a, x_a, delta)
+        return methods
+
+    def __call__(self, alignment, demos: DemoSet) -> dict[str, float]:
+        dims = self.dims if self.dims is not None else list(range(demos.n_dims))
+        xs = [np.ascontiguousarray(demo.x[:, dims]) for demo in demos]
+        ts = [demo.t for demo in demos]
+        methods = self.methods()
+        for function in methods.values():  # compile / warm up on a short piece
+            function(ts[0][:200], xs[0][:200], xs[-1][:200])
+        times: dict[str, list[float]] = {name: [] for name in methods}
+        for index in range(len(xs)):
+            other = (index + 1) % len(xs)
+            for name, function in methods.items():
+                times[name].append(
+                    _seconds(lambda f=function: f(ts[index], xs[index], xs[other]), self.min_seconds)
+                )
+        row: dict[str, float] = {}
+        base = np.asarray(times["dtw"])
+        for name, values in times.items():
+            values = np.asarray(values)
+            row[f"seconds_{name}"] = float(values.mean())
+            row[f"seconds_{name}_std"] = float(values.std())
+            row[f"ratio_{name}"] = float((values / base).mean())  # per trajectory, relative to full DTW
+        row["samples_mean"] = float(np.mean([len(x) for x in xs]))
+        return row

@@ -1,0 +1,148 @@
+"""Resample stages: the parametrization the aligner sees (raw time, uniform time, arc length by spatial sampling).
+
+A resample stage is a callable ``stage(demos: DemoSet) -> DemoSet`` with two attributes: ``name`` (the config
+choice, e.g. ``"ss"``) and ``domain`` (``"time"`` or ``"arc_length"``), which labels the metrics rows. What a stage
+learns about a group (the optimal deltas) goes into the returned set's ``meta["resample"]``.
+
+References
+----------
+G. Braglia, D. Tebaldi, A. E. Lazzaretti, L. Biagiotti, "Arc-Length-Based Warping for Robot Skill Synthesis from
+Multiple Demonstrations", IROS 2025 (spatial sampling, Sec. III; optimal delta, Sec. III-A).
+"""
+
+from __future__ import annotations
+
+from lfd.demos import DemoSet
+
+__all__ = ["NoResample", "OptimalSpatialResample", "SpatialResample", "TimeResample"]
+
+
+def _with_meta(demos: DemoSet, original: DemoSet, **facts) -> DemoSet:
+    return demos.replace_demos(demos.demos, meta={**original.meta, "resample": facts})
+
+
+class NoResample:
+    """Keep the recordings as they are (time-parametrized)."""
+
+    name = "none"
+    domain = "time"
+
+    def __call__(self, demos: DemoSet) -> DemoSet:
+        return _with_meta(demos, demos, name=self.name)
+
+
+class TimeResample:
+    """Uniform in normalized time (:func:`lfd.resample_time`): the paper's time-domain baseline.
+
+    Parameters
+    ----------
+    n_points : int
+        Points per demonstration.
+    """
+
+    name = "time"
+    domain = "time"
+
+    def __init__(self, n_points: int = 200) -> None:
+        self.n_points = int(n_points)
+
+    def __call__(self, demos: DemoSet) -> DemoSet:
+        from lfd.sampling import resample_time
+
+        out = demos.map(lambda demo: resample_time(demo, self.n_points), what="time resampling")
+        return _with_meta(out, demos, name=self.name, n_points=self.n_points)
+
+
+class SpatialResample:
+    """Spatial sampling with one step for every demonstration (:func:`lfd.sample_set`).
+
+    Parameters
+    ----------
+    delta : float
+        Arc-length step, in the data's unit (m for AutoLab, unit box for scaled LASA).
+    tolerance : float, optional
+        Match tolerance gamma; ``delta * 1e-3`` when omitted.
+    include_end : bool
+        Append each recording's last sample.
+    n_points : int, optional
+        Then resample each curve uniformly in arc length to this many points (equal lengths); keep the SS samples
+        (ragged) when omitted.
+    """
+
+    name = "ss"
+    domain = "arc_length"
+
+    def __init__(
+        self, delta: float, tolerance: float | None = None, include_end: bool = False, n_points: int | None = None
+    ) -> None:
+        self.delta = float(delta)
+        self.tolerance = None if tolerance is None else float(tolerance)
+        self.include_end = bool(include_end)
+        self.n_points = None if n_points is None else int(n_points)
+
+    def __call__(self, demos: DemoSet) -> DemoSet:
+        from lfd.sampling import resample_arc_length, sample_set
+
+        out = sample_set(demos, self.delta, self.tolerance, self.include_end)
+        counts = out.lengths
+        if self.n_points is not None:
+            out = out.map(lambda demo: resample_arc_length(demo, self.n_points), what="arc-length resampling")
+        return _with_meta(out, demos, name=self.name, delta=[self.delta] * len(demos), ss_points=counts)
+
+
+class OptimalSpatialResample:
+    """Spatial sampling with each demonstration's own optimal step (:func:`lfd.optimal_delta`, paper Sec. III-A).
+
+    Parameters
+    ----------
+    max_hausdorff : float
+        ``d_H*``, the admissible Hausdorff distance between a recording and its samples (data unit).
+    tolerance : float
+        ``d_H,t``: how close below ``d_H*`` the chosen step must come.
+    delta_start : float
+        ``delta_1``, first step of the progression ``delta_1 * 2^k``.
+    include_end : bool
+        Append each recording's last sample.
+    n_points : int, optional
+        Resample each curve uniformly in arc length to this many points afterwards.
+    """
+
+    name = "ss_optimal"
+    domain = "arc_length"
+
+    def __init__(
+        self,
+        max_hausdorff: float,
+        tolerance: float,
+        delta_start: float,
+        include_end: bool = False,
+        n_points: int | None = None,
+    ) -> None:
+        self.max_hausdorff = float(max_hausdorff)
+        self.tolerance = float(tolerance)
+        self.delta_start = float(delta_start)
+        self.include_end = bool(include_end)
+        self.n_points = None if n_points is None else int(n_points)
+
+    def __call__(self, demos: DemoSet) -> DemoSet:
+        from lfd.sampling import optimal_delta, resample_arc_length, sample_demo
+
+        found = [
+            optimal_delta(demo.t, demo.x, self.max_hausdorff, self.tolerance, self.delta_start, label=demo.label)
+            for demo in demos
+        ]
+        out = demos.replace_demos(
+            [sample_demo(demo, result.delta, include_end=self.include_end) for demo, result in zip(demos, found, strict=True)]
+        )
+        counts = out.lengths
+        if self.n_points is not None:
+            out = out.map(lambda demo: resample_arc_length(demo, self.n_points), what="arc-length resampling")
+        return _with_meta(
+            out,
+            demos,
+            name=self.name,
+            delta=[result.delta for result in found],
+            hausdorff=[result.hausdorff for result in found],
+            history=[[list(step) for step in result.history] for result in found],
+            ss_points=counts,
+        )

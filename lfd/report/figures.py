@@ -1,0 +1,203 @@
+"""Figures of a run, one function per figure, each returning a matplotlib Figure (the report saves them).
+
+Tables passed in are the metrics rows of one or more runs (a pandas DataFrame, one row per group and pipeline).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+
+__all__ = [
+    "barycenter_overlays",
+    "boxes_by_label",
+    "boxes_time_vs_arc_length",
+    "delta_curve",
+    "metric_against",
+]
+
+TIME_COLOR, ARC_COLOR = "tab:blue", "tab:green"  # the paper's Fig. 5 colours
+
+
+def _pyplot():
+    import matplotlib
+
+    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
+        matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _split(values: np.ndarray, offsets: np.ndarray) -> list[np.ndarray]:
+    return [values[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
+
+
+def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: str | None = None, max_groups: int = 30):
+    """Each group's recordings (grey) with its barycenter (red) and the true path where known (dashed), in x-y.
+
+    Parameters
+    ----------
+    groups : mapping of group name -> arrays
+        ``raw_x`` (sum N_i, d) and ``raw_offsets`` (D + 1,) the concatenated recordings; optional ``barycenter``
+        (M, d) and ``truth`` (P, d). The files ``groups/<group>.npz`` of a run hold exactly these.
+    title : str, optional
+    max_groups : int
+        Draw at most this many groups.
+    """
+    plt = _pyplot()
+    names = list(groups)[:max_groups]
+    columns = min(6, max(1, len(names)))
+    rows = max(1, math.ceil(len(names) / columns))
+    figure, axes = plt.subplots(rows, columns, figsize=(2.4 * columns, 2.4 * rows), squeeze=False)
+    for axis in axes.ravel()[len(names) :]:
+        axis.axis("off")
+    for axis, name in zip(axes.ravel(), names, strict=False):
+        arrays = groups[name]
+        for demo in _split(np.asarray(arrays["raw_x"]), np.asarray(arrays["raw_offsets"])):
+            axis.plot(demo[:, 0], demo[:, 1], color="0.6", linewidth=0.7)
+        if "truth" in arrays:
+            truth = np.asarray(arrays["truth"])
+            axis.plot(truth[:, 0], truth[:, 1], "k--", linewidth=1.0, label="true path")
+        if "barycenter" in arrays:
+            barycenter = np.asarray(arrays["barycenter"])
+            axis.plot(barycenter[:, 0], barycenter[:, 1], color="tab:red", linewidth=1.5, label="barycenter")
+        axis.set_title(str(name), fontsize=8)
+        axis.set_aspect("equal", adjustable="datalim")
+        axis.tick_params(labelsize=6)
+    if title:
+        figure.suptitle(title)
+    figure.tight_layout()
+    return figure
+
+
+def boxes_time_vs_arc_length(table, metrics: Sequence[str], methods: Sequence[str], names: Mapping[str, str] = None):
+    """Box plots of each metric per method, time (blue) beside arc length (green), as in the paper's Fig. 5.
+
+    Parameters
+    ----------
+    table : DataFrame
+        Rows with columns ``method``, ``domain`` (``"time"`` / ``"arc_length"``) and the metric columns.
+    metrics : list of str
+        Metric columns, one panel each.
+    methods : list of str
+        Methods in display order.
+    names : mapping, optional
+        Display names of metrics and methods.
+    """
+    plt = _pyplot()
+    names = dict(names or {})
+    figure, axes = plt.subplots(1, len(metrics), figsize=(3.6 * len(metrics), 3.2), squeeze=False)
+    for axis, metric in zip(axes[0], metrics, strict=True):
+        positions, data, colors = [], [], []
+        for index, method in enumerate(methods):
+            for offset, domain, color in ((-0.18, "time", TIME_COLOR), (0.18, "arc_length", ARC_COLOR)):
+                values = table.loc[(table["method"] == method) & (table["domain"] == domain), metric].dropna()
+                if len(values):
+                    positions.append(index + offset)
+                    data.append(values.to_numpy(dtype=float))
+                    colors.append(color)
+        if data:
+            boxes = axis.boxplot(data, positions=positions, widths=0.3, patch_artist=True, showfliers=False)
+            for patch, color in zip(boxes["boxes"], colors, strict=True):
+                patch.set_facecolor(color)
+                patch.set_alpha(0.6)
+        axis.set_xticks(range(len(methods)), [names.get(method, method) for method in methods], fontsize=7)
+        axis.set_title(names.get(metric, metric))
+    axes[0][0].plot([], [], color=TIME_COLOR, linewidth=6, alpha=0.6, label="time")
+    axes[0][0].plot([], [], color=ARC_COLOR, linewidth=6, alpha=0.6, label="arc length")
+    axes[0][0].legend(fontsize=7)
+    figure.tight_layout()
+    return figure
+
+
+def boxes_by_label(table, metrics: Sequence[str], labels: Sequence[str], names: Mapping[str, str] = None):
+    """Box plots of each metric per pipeline label (the paper's Fig. 8: TIME/GMR, DTW/GMR, SS/GMR, SS/DTAN).
+
+    Parameters
+    ----------
+    table : DataFrame
+        Rows with a ``label`` column and the metric columns.
+    metrics : list of str
+    labels : list of str
+        Pipelines in display order.
+    """
+    plt = _pyplot()
+    names = dict(names or {})
+    figure, axes = plt.subplots(1, len(metrics), figsize=(3.8 * len(metrics), 3.2), squeeze=False)
+    for axis, metric in zip(axes[0], metrics, strict=True):
+        data = [table.loc[table["label"] == label, metric].dropna().to_numpy(dtype=float) for label in labels]
+        axis.boxplot(data, widths=0.5, showfliers=False)
+        for index, values in enumerate(data, start=1):  # the groups themselves, few as they are here
+            axis.plot(np.full(len(values), index), values, ".", color="tab:red", markersize=4)
+        axis.set_xticks(range(1, len(labels) + 1), labels, fontsize=7)
+        axis.set_title(names.get(metric, metric))
+    figure.tight_layout()
+    return figure
+
+
+def metric_against(table, parameter: str, metrics: Sequence[str], by: str = "label", names: Mapping[str, str] = None):
+    """Mean +- std of each metric against a swept parameter, one line per ``by`` value (Figs. 6a, 6b, 1b).
+
+    Parameters
+    ----------
+    table : DataFrame
+        Rows with the ``parameter`` column, the ``by`` column and the metric columns.
+    parameter : str
+        The swept column (``reference``, ``n_components``, ``n_demos``).
+    metrics : list of str
+        One panel each.
+    by : str
+        Column whose values get one line each.
+    """
+    plt = _pyplot()
+    names = dict(names or {})
+    figure, axes = plt.subplots(1, len(metrics), figsize=(4.0 * len(metrics), 3.0), squeeze=False)
+    for axis, metric in zip(axes[0], metrics, strict=True):
+        for key, part in table.groupby(by, sort=False):
+            stats = part.groupby(parameter)[metric].agg(["mean", "std"]).sort_index()
+            axis.errorbar(stats.index.to_numpy(dtype=float), stats["mean"], yerr=stats["std"].fillna(0.0),
+                          marker="o", capsize=3, label=str(key))
+        axis.set_xlabel(names.get(parameter, parameter))
+        axis.set_title(names.get(metric, metric))
+        axis.legend(fontsize=7)
+    figure.tight_layout()
+    return figure
+
+
+def delta_curve(history: Sequence[Sequence[float]], max_hausdorff: float, delta: float, title: str | None = None):
+    """The delta optimisation (paper Fig. 4a): d_H at every delta tried, the progression and the chosen step.
+
+    Parameters
+    ----------
+    history : sequence of (delta, d_H)
+        In the order evaluated: the progression ``delta_1 * 2^k`` first, then the bisection.
+    max_hausdorff : float
+        ``d_H*``.
+    delta : float
+        The chosen step.
+    """
+    plt = _pyplot()
+    steps = np.asarray(history, dtype=float).reshape(-1, 2)
+    figure, axis = plt.subplots(figsize=(4.6, 3.2))
+    order = np.argsort(steps[:, 0])
+    axis.plot(steps[order, 0], steps[order, 1], "k.-", linewidth=0.8, label="d_H(delta), all tried")
+    progression = [0]
+    for index in range(1, len(steps)):
+        if np.isclose(steps[index, 0], 2.0 * steps[progression[-1], 0]):
+            progression.append(index)
+        else:
+            break
+    axis.plot(steps[progression, 0], steps[progression, 1], "r.-", label="progression delta_1 * 2^k")
+    axis.axhline(max_hausdorff, color="tab:gray", linestyle="--", label="d_H*")
+    axis.axvline(delta, color="tab:green", linestyle=":", label=f"delta* = {delta:.4g}")
+    axis.set_xscale("log")
+    axis.set_xlabel("delta [log scale]")
+    axis.set_ylabel("d_H(delta)")
+    if title:
+        axis.set_title(title, fontsize=9)
+    axis.legend(fontsize=7)
+    figure.tight_layout()
+    return figure
