@@ -12,9 +12,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 
+import numba
 import numpy as np
 
-__all__ = ["Demo", "DemoError", "DemoSet"]
+__all__ = ["Demo", "DemoError", "DemoSet", "check_samples"]
 
 
 class DemoError(ValueError):
@@ -22,9 +23,63 @@ class DemoError(ValueError):
 
 
 def _readonly(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array, dtype=np.float64)
+    array = np.array(array, dtype=np.float64, order="C", copy=True)
     array.flags.writeable = False
     return array
+
+
+@numba.njit(cache=True, nogil=True)
+def _first_problems(t, x):  # pragma: no cover - compiled
+    """One pass over the samples: first non-finite time, first non-finite position row, first decreasing time."""
+    bad_t, bad_x, decreasing = -1, -1, -1
+    for i in range(t.shape[0]):
+        if bad_t < 0 and not np.isfinite(t[i]):
+            bad_t = i
+        if bad_x < 0:
+            for m in range(x.shape[1]):
+                if not np.isfinite(x[i, m]):
+                    bad_x = i
+                    break
+        if decreasing < 0 and i > 0 and t[i] < t[i - 1]:
+            decreasing = i
+    return bad_t, bad_x, decreasing
+
+
+def check_samples(t, x, label: str = "demo") -> tuple[np.ndarray, np.ndarray]:
+    """Validate one recording; return ``t`` (N,) and ``x`` (N, d) as float64 arrays (not copied when they already are).
+
+    Raises
+    ------
+    DemoError
+        Naming ``label`` and the problem: shapes, fewer than 2 samples, NaN or infinite values, decreasing times.
+    """
+    t = np.ascontiguousarray(t, dtype=np.float64)
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    if x.ndim == 1:
+        x = x[:, None]
+    where = f"demo '{label}'"
+    if t.ndim != 1:
+        raise DemoError(f"{where}: t must be 1-D (n_samples,), got shape {t.shape}")
+    if x.ndim != 2:
+        raise DemoError(f"{where}: x must be 2-D (n_samples, n_dims), got shape {x.shape}")
+    if x.shape[1] == 0:
+        raise DemoError(f"{where}: x has no dimensions (shape {x.shape})")
+    if t.shape[0] != x.shape[0]:
+        raise DemoError(f"{where}: t has {t.shape[0]} samples but x has {x.shape[0]}")
+    if t.shape[0] < 2:
+        raise DemoError(f"{where}: {t.shape[0]} sample(s); a demonstration needs at least 2")
+    bad_t, bad_x, decreasing = _first_problems(t, x)
+    for name, values, first in (("t", t, bad_t), ("x", x, bad_x)):
+        if first >= 0:
+            kind = "NaN" if np.isnan(values).any() else "infinite"
+            count = int((~np.isfinite(values)).sum())
+            raise DemoError(f"{where}: {name} has {kind} values ({count} entries, first at sample {first})")
+    if decreasing >= 0:
+        raise DemoError(
+            f"{where}: times are not non-decreasing (t[{decreasing}] = {t[decreasing]:g} < "
+            f"t[{decreasing - 1}] = {t[decreasing - 1]:g})"
+        )
+    return t, x
 
 
 @dataclass(frozen=True, eq=False)
@@ -52,33 +107,8 @@ class Demo:
     s: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        t = np.asarray(self.t, dtype=np.float64)
-        x = np.asarray(self.x, dtype=np.float64)
-        if x.ndim == 1:
-            x = x[:, None]
+        t, x = check_samples(self.t, self.x, self.label)
         where = f"demo '{self.label}'"
-        if t.ndim != 1:
-            raise DemoError(f"{where}: t must be 1-D (n_samples,), got shape {t.shape}")
-        if x.ndim != 2:
-            raise DemoError(f"{where}: x must be 2-D (n_samples, n_dims), got shape {x.shape}")
-        if x.shape[1] == 0:
-            raise DemoError(f"{where}: x has no dimensions (shape {x.shape})")
-        if t.shape[0] != x.shape[0]:
-            raise DemoError(f"{where}: t has {t.shape[0]} samples but x has {x.shape[0]}")
-        if t.shape[0] < 2:
-            raise DemoError(f"{where}: {t.shape[0]} sample(s); a demonstration needs at least 2")
-        for name, values in (("t", t), ("x", x)):
-            bad = ~np.isfinite(values)
-            if bad.any():
-                first = int(np.argwhere(bad)[0][0])
-                kind = "NaN" if np.isnan(values).any() else "infinite"
-                raise DemoError(f"{where}: {name} has {kind} values ({int(bad.sum())} entries, first at sample {first})")
-        steps = np.diff(t)
-        if (steps < 0).any():
-            first = int(np.argmax(steps < 0))
-            raise DemoError(
-                f"{where}: times are not non-decreasing (t[{first + 1}] = {t[first + 1]:g} < t[{first}] = {t[first]:g})"
-            )
         s = None
         if self.s is not None:
             s = np.asarray(self.s, dtype=np.float64)

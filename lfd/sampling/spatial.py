@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from lfd.demos import Demo, DemoError, DemoSet
+from lfd.demos import Demo, DemoError, DemoSet, check_samples
 
 __all__ = [
     "SpatialSamples",
@@ -171,12 +171,6 @@ def _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, o
         )
 
 
-@numba.njit(cache=True, parallel=True)
-def _batch_capacity(x_all, offsets, delta, tolerance, capacities):  # pragma: no cover - compiled
-    for i in numba.prange(offsets.shape[0] - 1):
-        capacities[i] = _capacity(x_all[offsets[i] : offsets[i + 1]], delta, tolerance)
-
-
 def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
     try:
         delta = float(delta)
@@ -192,7 +186,7 @@ def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
 
 def _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label) -> SpatialSamples:
     if count < 0:  # pragma: no cover - the capacity bound is a proof, this guards the proof
-        raise RuntimeError(f"demo '{label}': spatial sampling exceeded its output bound; please report this")
+        raise RuntimeError(f"demo '{label}': spatial sampling exceeded its proven output bound; please report this")
     if count < 2:
         raise DemoError(
             f"demo '{label}': the path ({_polyline_length(x):.6g} long, farthest point "
@@ -210,9 +204,19 @@ def _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label) -> 
     return SpatialSamples(t=out_t, x=out_x, s=s, delta=delta)
 
 
-def _arrays(t, x, label: str) -> tuple[np.ndarray, np.ndarray]:
-    demo = Demo(t=t, x=x, label=label)  # the one validation path
-    return demo.t, demo.x
+def _run(t, x, delta, tolerance, capacity):
+    """Run the kernel with room for ``capacity`` outputs; when that is not enough, rerun with the proven bound.
+
+    Most recordings are dense (fewer outputs than samples), so the first guess, ``n_samples + 1``, usually holds and
+    the bound's extra pass over the data is skipped.
+    """
+    out_t, out_x = np.empty(capacity), np.empty((capacity, x.shape[1]))
+    count = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x)
+    if count < 0:
+        capacity = _capacity(x, delta, tolerance)
+        out_t, out_x = np.empty(capacity), np.empty((capacity, x.shape[1]))
+        count = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x)
+    return count, out_t, out_x
 
 
 def spatial_sampling(
@@ -253,11 +257,8 @@ def spatial_sampling(
         ``delta`` not positive and finite, or ``tolerance`` outside ``[0, delta)``.
     """
     delta, tolerance = _check_step(delta, tolerance)
-    t, x = _arrays(t, x, label)
-    capacity = _capacity(x, delta, tolerance)
-    out_t = np.empty(capacity)
-    out_x = np.empty((capacity, x.shape[1]))
-    count = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x)
+    t, x = check_samples(t, x, label)
+    count, out_t, out_x = _run(t, x, delta, tolerance, x.shape[0] + 1)
     return _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label)
 
 
@@ -294,7 +295,7 @@ def spatial_sampling_batch(
     if not xs:
         return []
     labels = [str(i) for i in range(len(xs))] if labels is None else list(labels)
-    checked = [_arrays(t, x, label) for t, x, label in zip(ts, xs, labels, strict=True)]
+    checked = [check_samples(t, x, label) for t, x, label in zip(ts, xs, labels, strict=True)]
     dims = {x.shape[1] for _, x in checked}
     if len(dims) > 1:
         first = checked[0][1].shape[1]
@@ -306,20 +307,20 @@ def spatial_sampling_batch(
     offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
     t_all = np.concatenate([t for t, _ in checked])
     x_all = np.concatenate([x for _, x in checked])
-    capacities = np.empty(len(checked), dtype=np.int64)
-    _batch_capacity(x_all, offsets, delta, tolerance, capacities)
+    capacities = lengths.astype(np.int64) + 1
     out_offsets = np.concatenate([[0], np.cumsum(capacities)]).astype(np.int64)
     out_t = np.empty(out_offsets[-1])
     out_x = np.empty((out_offsets[-1], x_all.shape[1]))
     counts = np.empty(len(checked), dtype=np.int64)
     _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts)
-    return [
-        _finish(
-            t, x, out_t[out_offsets[i] : out_offsets[i + 1]], out_x[out_offsets[i] : out_offsets[i + 1]],
-            int(counts[i]), delta, tolerance, include_end, labels[i],
-        )
-        for i, (t, x) in enumerate(checked)
-    ]
+    results = []
+    for i, (t, x) in enumerate(checked):
+        window = slice(out_offsets[i], out_offsets[i + 1])
+        count, demo_t, demo_x = int(counts[i]), out_t[window], out_x[window]
+        if count < 0:  # a sparse recording with more outputs than samples: rerun it alone with the proven bound
+            count, demo_t, demo_x = _run(t, x, delta, tolerance, _capacity(x, delta, tolerance))
+        results.append(_finish(t, x, demo_t, demo_x, count, delta, tolerance, include_end, labels[i]))
+    return results
 
 
 def sample_demo(demo: Demo, delta: float, tolerance: float | None = None, include_end: bool = False) -> Demo:
