@@ -15,7 +15,7 @@ from dataclasses import dataclass, field, replace
 import numba
 import numpy as np
 
-__all__ = ["Demo", "DemoError", "DemoSet", "check_samples"]
+__all__ = ["Demo", "DemoError", "DemoSet", "check_samples", "first_problems"]
 
 
 class DemoError(ValueError):
@@ -29,7 +29,7 @@ def _readonly(array: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True, nogil=True)
-def _first_problems(t, x):  # pragma: no cover - compiled
+def first_problems(t, x):  # pragma: no cover - compiled
     """One pass over the samples: first non-finite time, first non-finite position row, first decreasing time."""
     bad_t, bad_x, decreasing = -1, -1, -1
     for i in range(t.shape[0]):
@@ -45,8 +45,11 @@ def _first_problems(t, x):  # pragma: no cover - compiled
     return bad_t, bad_x, decreasing
 
 
-def check_samples(t, x, label: str = "demo") -> tuple[np.ndarray, np.ndarray]:
+def check_samples(t, x, label: str = "demo", scan: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Validate one recording; return ``t`` (N,) and ``x`` (N, d) as float64 arrays (not copied when they already are).
+
+    ``scan=False`` checks the shapes only, for a caller that runs :func:`first_problems` itself (in a parallel
+    compiled loop) and comes back here for the message when it finds one.
 
     Raises
     ------
@@ -68,7 +71,9 @@ def check_samples(t, x, label: str = "demo") -> tuple[np.ndarray, np.ndarray]:
         raise DemoError(f"{where}: t has {t.shape[0]} samples but x has {x.shape[0]}")
     if t.shape[0] < 2:
         raise DemoError(f"{where}: {t.shape[0]} sample(s); a demonstration needs at least 2")
-    bad_t, bad_x, decreasing = _first_problems(t, x)
+    if not scan:
+        return t, x
+    bad_t, bad_x, decreasing = first_problems(t, x)
     for name, values, first in (("t", t, bad_t), ("x", x, bad_x)):
         if first >= 0:
             kind = "NaN" if np.isnan(values).any() else "infinite"

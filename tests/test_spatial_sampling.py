@@ -220,6 +220,10 @@ def test_batch_names_the_bad_demo():
     xs = [np.array([[0.0, 0.0], [1.0, 0.0]]), np.array([[0.0, 0.0], [0.01, 0.0]])]
     with pytest.raises(DemoError, match="'Worm/1'.*shorter than delta"):
         lfd.spatial_sampling_batch([[0, 1], [0, 1]], xs, 0.1, labels=["Worm/0", "Worm/1"])
+    with pytest.raises(DemoError, match="'Worm/1': x has NaN values"):
+        lfd.spatial_sampling_batch([[0, 1], [0, 1]], [xs[0], xs[1] * np.nan], 0.1, labels=["Worm/0", "Worm/1"])
+    with pytest.raises(DemoError, match="'Worm/0': times are not non-decreasing"):
+        lfd.spatial_sampling_batch([[1, 0], [0, 1]], xs, 0.1, labels=["Worm/0", "Worm/1"])
     with pytest.raises(DemoError, match="'b': 3 dimensions"):
         lfd.spatial_sampling_batch([[0, 1], [0, 1]], [np.zeros((2, 2)) + [[0, 0], [1, 1]], np.eye(2, 3)], 0.1,
                                    labels=["a", "b"])

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from lfd.demos import Demo, DemoError, DemoSet, check_samples
+from lfd.demos import Demo, DemoError, DemoSet, check_samples, first_problems
 
 __all__ = [
     "SpatialSamples",
@@ -161,11 +161,18 @@ def _capacity(x, delta, tolerance):  # pragma: no cover - compiled
     return int(_polyline_length(x) / (delta - tolerance)) + 2
 
 
+_INVALID = -2  # the batch kernel's count for a recording that fails validation
+
+
 @numba.njit(cache=True, parallel=True)
 def _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts):  # pragma: no cover
     for i in numba.prange(offsets.shape[0] - 1):
         start, stop = offsets[i], offsets[i + 1]
         out_start, out_stop = out_offsets[i], out_offsets[i + 1]
+        bad_t, bad_x, decreasing = first_problems(t_all[start:stop], x_all[start:stop])
+        if bad_t >= 0 or bad_x >= 0 or decreasing >= 0:
+            counts[i] = _INVALID
+            continue
         counts[i] = _spatial_sampling_kernel(
             t_all[start:stop], x_all[start:stop], delta, tolerance, out_t[out_start:out_stop], out_x[out_start:out_stop]
         )
@@ -295,7 +302,7 @@ def spatial_sampling_batch(
     if not xs:
         return []
     labels = [str(i) for i in range(len(xs))] if labels is None else list(labels)
-    checked = [check_samples(t, x, label) for t, x, label in zip(ts, xs, labels, strict=True)]
+    checked = [check_samples(t, x, label, scan=False) for t, x, label in zip(ts, xs, labels, strict=True)]
     dims = {x.shape[1] for _, x in checked}
     if len(dims) > 1:
         first = checked[0][1].shape[1]
@@ -317,6 +324,8 @@ def spatial_sampling_batch(
     for i, (t, x) in enumerate(checked):
         window = slice(out_offsets[i], out_offsets[i + 1])
         count, demo_t, demo_x = int(counts[i]), out_t[window], out_x[window]
+        if count == _INVALID:
+            check_samples(t, x, labels[i])  # raises the message for what the kernel found
         if count < 0:  # a sparse recording with more outputs than samples: rerun it alone with the proven bound
             count, demo_t, demo_x = _run(t, x, delta, tolerance, _capacity(x, delta, tolerance))
         results.append(_finish(t, x, demo_t, demo_x, count, delta, tolerance, include_end, labels[i]))
