@@ -222,7 +222,8 @@ class Demonstrated(TimingLaw):
     Spatial sampling records when the demonstration reached each arc length: pairs ``(t_k, s_k)``. A monotone cubic
     (PCHIP) through them gives ``s(t)`` and ``s_dot(t)``, the discrete form of Remark 1's
     ``s_dot = x'(s)^-1 r_dot``; it is scaled to the target path's length, so the fraction of the path reached at
-    each time is the demonstration's. On the demonstration's own spatial-sampling path this reproduces the recorded
+    each time is the demonstration's. Time is stretched by less than one period so that the demonstration's end
+    falls on a sample (it may end in motion, as a demonstration cut by spatial sampling does). On the demonstration's own spatial-sampling path this reproduces the recorded
     positions to within the step delta, pauses included.
 
     Parameters
@@ -263,9 +264,12 @@ class Demonstrated(TimingLaw):
         keep = np.concatenate([np.diff(self.t) > 0, [True]])
         times, arcs = self.t[keep] - self.t[0], self.s[keep] - self.s[0]
         law = PchipInterpolator(times, arcs * (length / arcs[-1]))
-        t = _grid(times[-1], fps)
-        inside = np.minimum(t, times[-1])
-        s_dot = np.where(t < times[-1], law.derivative()(inside), 0.0)
+        # stretch time by under one period so that the end of the demonstration lands on a sample
+        steps = max(1, math.ceil(times[-1] * fps - 1e-9))
+        stretch = steps / (fps * times[-1])
+        t = np.arange(steps + 1) / fps
+        inside = np.minimum(t / stretch, times[-1])
+        s_dot = law.derivative()(inside) / stretch
         return t, np.clip(law(inside), 0.0, length), np.maximum(s_dot, 0.0)
 
 
