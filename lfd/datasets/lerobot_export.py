@@ -42,7 +42,7 @@ log = logging.getLogger(__name__)
 
 #: What the ``action`` feature holds.
 ACTIONS = ("position", "velocity")
-_RATE_TOLERANCE = 5e-3  # relative: a demo's mean rate must match fps this closely, and its steps be this even
+_RATE_TOLERANCE = 1e-3  # relative: a demo's mean rate must match fps this closely, and its steps be this even
 _PARTIAL = ".lfd-partial-"
 
 
