@@ -127,7 +127,7 @@ class GMR(Aligner):
                 try:
                     phases.append(normalized_parameter(demo, phase))
                 except DemoError as error:
-                    raise DemoError(f"{demos.where(index)}: {str(error).split(': ', 1)[1]}") from None
+                    raise DemoError(f"{demos.where(index)} ('{demo.label}'): {str(error).split(': ', 1)[1]}") from None
             return phase, phases, [demo.x for demo in demos], []
         if not 0 <= self.reference < len(demos):
             raise DemoError(f"set '{demos.name}' has {len(demos)} demos; reference {self.reference} does not exist")
