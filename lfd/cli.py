@@ -31,17 +31,25 @@ def conf_dir() -> Path:
 
 
 class RefuseExistingOutput(Callback):
-    """Stop a run, before Hydra writes anything, when its output folder already holds a run."""
+    """Stop a run, before Hydra writes anything, when its output folder already holds a run.
+
+    Hydra turns exceptions raised in callbacks into warnings, so this one exits (``SystemExit`` with the message).
+    """
+
+    @staticmethod
+    def _refuse(folder, markers) -> None:
+        from lfd.pipeline import OutputExists, refuse_existing_run
+
+        try:
+            refuse_existing_run(folder, markers=markers)
+        except OutputExists as error:
+            raise SystemExit(f"lfd: {error}") from None
 
     def on_run_start(self, config, **kwargs) -> None:
-        from lfd.pipeline import refuse_existing_run
-
-        refuse_existing_run(config.hydra.run.dir, markers=("metrics.csv", ".hydra"))
+        self._refuse(config.hydra.run.dir, ("metrics.csv", ".hydra"))
 
     def on_multirun_start(self, config, **kwargs) -> None:
-        from lfd.pipeline import refuse_existing_run
-
-        refuse_existing_run(config.hydra.sweep.dir, markers=("metrics.csv", "multirun.yaml", ".hydra"))
+        self._refuse(config.hydra.sweep.dir, ("metrics.csv", "multirun.yaml", ".hydra"))
 
 
 def _flat_params(config, prefix: str) -> dict:

@@ -1,0 +1,127 @@
+"""The runner: stages chained over groups, failures recorded per group, outputs never overwritten, bad input."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from lfd.align import Euclidean, GMR
+from lfd.demos import DemoSet
+from lfd.metrics import hausdorff
+from lfd.pipeline import (
+    LoadAutolab,
+    OutputExists,
+    Pipeline,
+    SpatialResample,
+    TimeResample,
+)
+
+
+def _circle_groups() -> list[DemoSet]:
+    """Two groups of quarter circles replayed with different timing laws; a third one that SS cannot sample."""
+    rng = np.random.default_rng(0)
+    groups = []
+    for name, radius in (("small", 0.5), ("large", 1.0)):
+        xs, ts = [], []
+        for _ in range(4):
+            u = np.linspace(0.0, 1.0, 300) ** rng.uniform(0.5, 2.0)  # the same arc, another timing law
+            angle = 0.5 * np.pi * u
+            xs.append(np.column_stack([radius * np.cos(angle), radius * np.sin(angle)]))
+            ts.append(np.linspace(0, 1, 300))
+        groups.append(DemoSet.from_arrays(xs, ts, name=name))
+    still = [np.zeros((50, 2)), np.zeros((60, 2))]
+    groups.append(DemoSet.from_arrays(still, name="still"))
+    return groups
+
+
+def _max_hausdorff(alignment, demos):
+    return {"max_hausdorff": max(hausdorff(demo.x, alignment.barycenter) for demo in demos)}
+
+
+def test_runner_chains_stages_and_records_a_failing_group(tmp_path):
+    pipeline = Pipeline(
+        load=_circle_groups, resample=SpatialResample(0.01), align=Euclidean(), metrics=[_max_hausdorff],
+        tags={"experiment": "unit"}, progress=False,
+    )
+    results = pipeline.run(tmp_path)
+    rows = {result.row["group"]: result.row for result in results}
+    assert list(rows) == ["small", "large", "still"]
+    for name in ("small", "large"):
+        assert rows[name]["error"] == ""
+        assert rows[name]["label"] == "SS/EUCLIDEAN" and rows[name]["domain"] == "arc_length"
+        assert rows[name]["experiment"] == "unit"
+        # arc length removes the timing: the barycenter lies on the circle, within the SS chord error
+        assert rows[name]["max_hausdorff"] < 0.02
+    assert "still" in rows and rows["still"]["error"], "a demo without motion must fail in its own row"
+    table = pd.read_csv(tmp_path / "metrics.csv", keep_default_na=False)
+    assert list(table["group"]) == ["small", "large", "still"]
+    assert (tmp_path / "groups" / "small.npz").exists() and (tmp_path / "figures" / "barycenters.png").exists()
+
+
+def test_groups_run_in_parallel_processes_with_the_same_result(tmp_path):
+    kwargs = dict(load=lambda: _circle_groups()[:2], resample=TimeResample(50), align=GMR(n_components=3),
+                  metrics=[_max_hausdorff], progress=False)
+    serial = [result.row["max_hausdorff"] for result in Pipeline(**kwargs).run()]
+    parallel = [result.row["max_hausdorff"] for result in Pipeline(**kwargs, n_jobs=2, threads=1).run()]
+    assert serial == pytest.approx(parallel, rel=1e-9)
+
+
+def test_an_output_folder_holding_a_run_is_never_overwritten(tmp_path):
+    pipeline = Pipeline(load=lambda: _circle_groups()[:1], resample=SpatialResample(0.01), align=Euclidean(),
+                        progress=False)
+    pipeline.run(tmp_path)
+    before = (tmp_path / "metrics.csv").read_bytes()
+    with pytest.raises(OutputExists, match="never overwritten"):
+        pipeline.run(tmp_path)
+    assert (tmp_path / "metrics.csv").read_bytes() == before
+
+
+def test_missing_dataset_root_stops_before_any_work(tmp_path):
+    from lfd.datasets import DatasetNotFoundError
+
+    missing = tmp_path / "no-such-folder"
+    with pytest.raises(DatasetNotFoundError, match=str(missing)):
+        LoadAutolab(root=str(missing))
+
+
+def _lfd(*arguments, cwd, env=None):
+    return subprocess.run(
+        [sys.executable, "-c", "from lfd.cli import main; main()", *arguments],
+        cwd=cwd, capture_output=True, text=True, timeout=300, env={**os.environ, **(env or {})},
+    )
+
+
+def test_unknown_stage_name_lists_the_choices(tmp_path):
+    done = _lfd("align=eucledian", cwd=tmp_path)
+    assert done.returncode != 0
+    assert "Could not find 'align/eucledian'" in done.stderr
+    assert "Available options in 'align'" in done.stderr and "euclidean" in done.stderr
+
+
+def test_misspelt_key_names_the_keys_there_are(tmp_path):
+    done = _lfd("align.n_component=3", cwd=tmp_path)
+    assert done.returncode != 0
+    assert "Key 'n_component' is not in struct" in done.stderr
+    assert "Did you mean 'align.n_components'" in done.stderr
+
+
+def test_cli_missing_autolab_root_says_where_to_get_it(tmp_path):
+    done = _lfd("dataset=autolab", f"dataset.root={tmp_path / 'nowhere'}", f"hydra.run.dir={tmp_path / 'run'}",
+                cwd=tmp_path)
+    assert done.returncode != 0
+    assert "AutoLab" in done.stderr and str(tmp_path / "nowhere") in done.stderr
+    assert not (tmp_path / "run" / "metrics.csv").exists()
+
+
+def test_cli_refuses_a_run_folder_that_holds_a_run(tmp_path):
+    run = tmp_path / "run"
+    (run / ".hydra").mkdir(parents=True)
+    (run / ".hydra" / "config.yaml").write_text("previous: run\n")
+    done = _lfd("align=euclidean", f"hydra.run.dir={run}", cwd=tmp_path)
+    assert done.returncode != 0 and "never overwritten" in done.stderr
+    assert (run / ".hydra" / "config.yaml").read_text() == "previous: run\n"
