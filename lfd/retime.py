@@ -223,8 +223,9 @@ class Demonstrated(TimingLaw):
     (PCHIP) through them gives ``s(t)`` and ``s_dot(t)``, the discrete form of Remark 1's
     ``s_dot = x'(s)^-1 r_dot``; it is scaled to the target path's length, so the fraction of the path reached at
     each time is the demonstration's. Time is stretched by less than one period so that the demonstration's end
-    falls on a sample (it may end in motion, as a demonstration cut by spatial sampling does). On the demonstration's own spatial-sampling path this reproduces the recorded
-    positions to within the step delta, pauses included.
+    falls on a sample (it may end in motion, as a demonstration cut by spatial sampling does). On the
+    demonstration's own spatial-sampling path this reproduces the recorded positions to within the step delta,
+    pauses included.
 
     Parameters
     ----------

@@ -52,7 +52,7 @@ def _check_fps(fps: float) -> int:
     except (TypeError, ValueError):
         raise ValueError(f"export_lerobot: fps must be a positive integer, got {fps!r}") from None
     if not math.isfinite(number) or number <= 0 or number != round(number):
-        raise ValueError(f"export_lerobot: fps must be a positive integer (LeRobot stores an integer rate), got {fps!r}")
+        raise ValueError(f"export_lerobot: fps must be a positive integer (LeRobot stores one), got {fps!r}")
     return int(round(number))
 
 
@@ -389,6 +389,10 @@ def export_main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--barycenter", metavar="METHOD", help="add each set's barycenter (an lfd.align name)")
     parser.add_argument("--overwrite", action="store_true", help="replace an existing target")
     args = parser.parse_args(argv)
+    if args.ss is None and args.timing != "demonstrated":
+        parser.error("--timing needs --ss: timing laws apply to arc-length paths")
+    if Path(args.target).exists() and not args.overwrite:  # before any work
+        raise FileExistsError(f"lfd-export: {Path(args.target).absolute()} exists; pass --overwrite to replace it")
 
     sets = _load(args)
     law = _law(args) if args.ss is not None else None
