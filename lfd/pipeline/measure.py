@@ -62,7 +62,8 @@ class RunTimes:
     """Run time per trajectory of DTW, cDTW, FastDTW and spatial sampling, measured side by side (paper Table I).
 
     Each demonstration ``i`` is warped against demonstration ``i + 1`` (cyclically) by the DTW variants and spatially
-    sampled on its own; every method runs once on a short curve first, so compilation is not timed.
+    sampled on its own; every method runs once on a coarse copy first, so compilation is not timed. FastDTW is the
+    ``fastdtw`` package, whose C extension needs Cython at install time; without it the pure-Python path runs.
 
     Parameters
     ----------
@@ -120,8 +121,9 @@ class RunTimes:
         xs = [np.ascontiguousarray(demo.x[:, dims]) for demo in demos]
         ts = [demo.t for demo in demos]
         methods = self.methods()
-        for function in methods.values():  # compile / warm up on a short piece
-            function(ts[0][:200], xs[0][:200], xs[-1][:200])
+        for function in methods.values():  # compile / warm up on a coarse copy of the whole path
+            step_a, step_b = max(1, len(xs[0]) // 200), max(1, len(xs[-1]) // 200)
+            function(ts[0][::step_a], xs[0][::step_a], xs[-1][::step_b])
         times: dict[str, list[float]] = {name: [] for name in methods}
         for index in range(len(xs)):
             other = (index + 1) % len(xs)

@@ -1,0 +1,35 @@
+"""A tiny multirun sweep with the joblib launcher, end to end, and its report."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pandas as pd
+
+
+def test_tiny_joblib_sweep_runs_and_reports(tmp_path):
+    sweep = tmp_path / "sweep"
+    arguments = [
+        "-m", "dataset=synthetic", "dataset.n_sets=2", "dataset.n_demos=3", "dataset.n_samples=300",
+        "resample=ss", "resample.delta=0.01", "align=euclidean,gmr", "align.n_points=60", "runner.threads=1",
+        "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={sweep}",
+    ]
+    done = subprocess.run([sys.executable, "-c", "from lfd.cli import main; main()", *arguments], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=600, env=dict(os.environ))
+    assert done.returncode == 0, done.stderr[-3000:]
+    for job in ("0", "1"):
+        assert (sweep / job / ".hydra" / "config.yaml").exists()
+        table = pd.read_csv(sweep / job / "metrics.csv", keep_default_na=False)
+        assert len(table) == 2 and (table["error"] == "").all(), table["error"].tolist()
+        assert {"truth_hausdorff", "hausdorff", "rho"} <= set(table.columns)
+    report = subprocess.run([sys.executable, "-c", "from lfd.cli import report_main; report_main()", str(sweep)],
+                            capture_output=True, text=True, timeout=300)
+    assert report.returncode == 0, report.stderr[-3000:]
+    text = (sweep / "report.md").read_text()
+    assert "SS/EUCLIDEAN" in text and "SS/GMR" in text
+    assert (sweep / "figures").is_dir() and any((sweep / "figures").glob("*.png"))
+    again = subprocess.run([sys.executable, "-c", "from lfd.cli import main; main()", *arguments], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=300)
+    assert again.returncode != 0 and "never overwritten" in again.stderr
