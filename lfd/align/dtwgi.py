@@ -81,10 +81,20 @@ def procrustes(x: np.ndarray, y: np.ndarray, reflections: bool = False) -> tuple
     return rotation, x_mean - rotation @ y_mean
 
 
-def _proportional_pairs(n_x: int, n_y: int) -> np.ndarray:
-    """Index pairs matching equal fractions of two series, a start for the alternation."""
-    fractions = np.linspace(0.0, 1.0, max(n_x, n_y))
-    return np.stack([np.rint(fractions * (n_x - 1)), np.rint(fractions * (n_y - 1))], axis=1).astype(np.intp)
+def _arc_length_pairs(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Index pairs at equal normalized arc length, a start for the alternation.
+
+    Arc length is invariant to rigid maps and to pauses, so on clean data these pairs are nearly the right ones.
+    """
+
+    def normalized(series: np.ndarray) -> np.ndarray:
+        length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(series, axis=0), axis=1))])
+        return length / length[-1] if length[-1] > 0 else np.linspace(0.0, 1.0, len(series))
+
+    s_x, s_y = normalized(x), normalized(y)
+    nearest = np.clip(np.searchsorted(s_y, s_x), 1, len(y) - 1)
+    nearest -= (s_x - s_y[nearest - 1]) < (s_y[nearest] - s_x)
+    return np.stack([np.arange(len(x)), nearest], axis=1)
 
 
 def dtw_gi(
@@ -104,7 +114,7 @@ def dtw_gi(
     y : array, shape (n_y, n_dims)
         The series that is mapped.
     rotation, offset : array, shape (n_dims, n_dims) and (n_dims,), optional
-        Starting map; without it, the Procrustes map on proportionally matched indices.
+        Starting map; without it, the Procrustes map on samples at equal normalized arc length.
     max_rounds : int
         Limit on DTW / Procrustes rounds (20 in the DTW-GI paper's setting).
     reflections : bool
@@ -116,7 +126,7 @@ def dtw_gi(
     """
     x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
     if rotation is None or offset is None:
-        pairs = _proportional_pairs(len(x), len(y))
+        pairs = _arc_length_pairs(x, y)
         rotation, offset = procrustes(x[pairs[:, 0]], y[pairs[:, 1]], reflections)
     previous = None
     converged = False
@@ -135,10 +145,9 @@ def dtw_gi(
 class DTWGI(Aligner):
     """DTW-GI barycenter: DBA on demos that each carry their own rigid map onto the barycenter.
 
-    The demos are resampled to a common grid; the barycenter starts as the mean of the demos mapped onto demo 0
-    (Procrustes on equal fractions), so it lives in demo 0's frame. Each iteration matches every demo to the
-    barycenter with :func:`dtw_gi` (warm-started from its last map) and replaces each barycenter sample by the mean of
-    the mapped samples matched to it.
+    The demos are resampled to a common grid; the barycenter starts as demo 0, so it lives in demo 0's frame. Each
+    iteration matches every demo to the barycenter with :func:`dtw_gi` (warm-started from its last map) and replaces
+    each barycenter sample by the mean of the mapped samples matched to it.
 
     Parameters
     ----------
@@ -180,8 +189,8 @@ class DTWGI(Aligner):
     def _fit(self, demos: DemoSet) -> Alignment:
         series = common_grid(demos, self.n_points)
         n_demos, size, n_dims = series.shape
-        maps = [procrustes(series[0], x, self.reflections) for x in series]
-        barycenter = np.mean([x @ rotation.T + offset for x, (rotation, offset) in zip(series, maps, strict=True)], 0)
+        barycenter = series[0].copy()
+        maps: list[tuple[np.ndarray | None, np.ndarray | None]] = [(None, None)] * n_demos
         history: list[float] = []
         matches: list[RigidMatch] = []
         converged = False
