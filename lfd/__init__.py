@@ -5,7 +5,7 @@ Re-parametrize demonstrations by arc length (:func:`spatial_sampling`), align th
 people use (:mod:`lfd.datasets`).
 """
 
-from lfd import metrics
+from lfd import metrics, retime
 from lfd.demos import Demo, DemoError, DemoSet
 from lfd.sampling import (
     OptimalDelta,
@@ -28,6 +28,7 @@ __all__ = [
     "OptimalDelta",
     "SpatialSamples",
     "metrics",
+    "retime",
     "optimal_delta",
     "resample_arc_length",
     "resample_time",
