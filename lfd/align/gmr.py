@@ -23,6 +23,7 @@ import numpy as np
 from scipy.special import logsumexp
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.mixture import BayesianGaussianMixture
+from threadpoolctl import threadpool_limits
 from tslearn.metrics import dtw_path
 
 from lfd.align._grid import domain, normalized_parameter, warp_onto
@@ -148,7 +149,8 @@ class GMR(Aligner):
             weight_concentration_prior=self.weight_concentration_prior,
             random_state=self.random_state,
         )
-        with warnings.catch_warnings():
+        # the mixture's linear algebra is on (1 + d)-sized matrices: BLAS threads only contend (10x slower under load)
+        with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="blas"):
             warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
             mixture.fit(rows)
         covariances = _full_covariances(mixture, rows.shape[1])
