@@ -79,8 +79,21 @@ def common_grid(demos: DemoSet, n_points: int | None = None, parameter: str = "a
     array, shape (n_demos, n_points, n_dims)
     """
     n_points = max(demos.lengths) if n_points is None else n_points
-    resample = resample_arc_length if domain(demos, parameter) == "arc_length" else resample_time
-    return demos.map(lambda demo: resample(demo, n_points), what="resampling to a common grid").stacked()
+    parameter = domain(demos, parameter)
+    resample = resample_arc_length if parameter == "arc_length" else resample_time
+    grid = np.linspace(0.0, 1.0, n_points)
+
+    series = np.empty((len(demos), n_points, demos.n_dims))
+    for index, demo in enumerate(demos):
+        try:
+            # a demo already uniform in its parameter at the right length is its own resampling: left untouched
+            if demo.n_samples == n_points and np.abs(normalized_parameter(demo, parameter) - grid).max() <= 1e-12:
+                series[index] = demo.x
+            else:
+                series[index] = resample(demo, n_points).x
+        except DemoError as error:
+            raise DemoError(f"{demos.where(index)} ('{demo.label}') resampling to a common grid: {error}") from None
+    return series
 
 
 def warp_onto(path: np.ndarray, values: np.ndarray, n_reference: int) -> np.ndarray:
