@@ -18,16 +18,13 @@ def _dtan() -> Aligner | None:
     try:
         from lfd.align import DTAN
     except ImportError:
-        try:
-            from lfd.align.dtan import DTAN
-        except ImportError:
-            return None
+        return None
     params = inspect.signature(DTAN).parameters
-    tiny = {"n_epochs": 3, "epochs": 3, "n_points": 32, "seed": 0, "random_state": 0, "device": "cpu", "batch_size": 4}
+    tiny = {"epochs": 3, "n_points": N_POINTS, "seed": 0, "device": "cpu"}
     return DTAN(**{key: value for key, value in tiny.items() if key in params})
 
 
-N_POINTS = 32
+N_POINTS = 64  # DTAN's localization net needs >= 53 samples
 
 # (aligner, relative tolerance on "identical demos give that demo", order invariant)
 CASES = {
@@ -52,7 +49,7 @@ def ragged() -> DemoSet:
     """Three demos of one arc with different lengths, timing laws and a little noise."""
     rng = np.random.default_rng(7)
     xs, ts = [], []
-    for n, power in ((40, 1.0), (55, 1.6), (70, 0.7)):
+    for n, power in ((60, 1.0), (75, 1.6), (90, 0.7)):
         tau = np.linspace(0.0, 1.0, n) ** power
         xs.append(_curve(tau) + 0.005 * rng.standard_normal((n, 2)))
         ts.append(np.linspace(0.0, 0.02 * n, n))
@@ -62,7 +59,7 @@ def ragged() -> DemoSet:
 @pytest.fixture(scope="module", params=["time", "arc_length"])
 def domain_set(request, ragged) -> DemoSet:
     """The ragged set in the time domain, and after spatial sampling (demos carry s)."""
-    return ragged if request.param == "time" else lfd.sample_set(ragged, delta=0.05)
+    return ragged if request.param == "time" else lfd.sample_set(ragged, delta=0.03)
 
 
 @pytest.mark.parametrize("case", list(CASES))
@@ -121,7 +118,7 @@ def test_errors_name_the_method_and_the_demo(case, ragged):
     still = Demo(t=np.zeros(5), x=np.ones((5, 2)), label="frozen")  # zero duration and zero length
     with pytest.raises(DemoError, match=f"^{aligner.name}: .*frozen"):
         aligner.fit(ragged.replace_demos([ragged[0], still]))
-    mixed = ragged.replace_demos([lfd.sample_demo(ragged[0], 0.05), ragged[1]])
+    mixed = ragged.replace_demos([lfd.sample_demo(ragged[0], 0.03), ragged[1]])
     with pytest.raises(DemoError, match=f"^{aligner.name}: demo 1 of 'arc'.*arc length"):
         aligner.fit(mixed)
 
