@@ -5,7 +5,7 @@
 Every experiment is an ``lfd -m experiment=<id>`` sweep into ``OUT/<id>`` (default ``multirun/reproduction-<time>``,
 git-ignored); they run one after the other in this process, so the launcher's worker processes (and what they have
 compiled) are reused. Then ``lfd-report OUT`` writes ``report.md`` and ``figures/`` into ``--docs`` (default: OUT),
-with the wall time of each experiment.
+with the wall time of each experiment (``--docs docs`` writes ``docs/reproduction.md``).
 """
 
 from __future__ import annotations
@@ -54,7 +54,7 @@ def main() -> None:
         *[f"| {name} | {seconds:.0f} |" for name, seconds in walls.items()],
     ]
     report = write_report(out, out=arguments.docs or out, title="lfd: reproduction of the paper's comparisons",
-                          preamble="\n".join(lines))
+                          preamble="\n".join(lines), filename="reproduction.md" if arguments.docs else "report.md")
     print(f"reproduce: {total:.0f} s in all; report in {report}")
 
 

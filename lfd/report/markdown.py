@@ -144,8 +144,13 @@ def _t2(part, saver, root) -> str:
 def _t3_order(part) -> str:
     ok = part[part["error"] == ""]
     means = {label: ok.loc[ok["label"] == label, "dtw"].mean() for label in T3_LABELS if (ok["label"] == label).any()}
+    order = " < ".join(f"{label} ({value:.4g})" for label, value in sorted(means.items(), key=lambda item: item[1]))
     if len(means) < 4:
-        return f"Order on d_DTW not checked: pipelines present {sorted(means)}."
+        missing = [label for label in T3_LABELS if label not in means]
+        chain = [label for label in T3_LABELS[::-1] if label in means]  # the paper's order, best first
+        kept = all(means[a] <= means[b] for a, b in zip(chain, chain[1:], strict=False))
+        return (f"Order on d_DTW here: {order}. Pipelines missing (no successful row): {', '.join(missing)}; among "
+                f"those present the paper's order is **{'kept' if kept else 'not kept'}**.")
     kept = means["SS/DTAN"] <= means["SS/GMR"] < means["DTW/GMR"] < means["TIME/GMR"]
     order = " < ".join(f"{label} ({value:.4g})" for label, value in sorted(means.items(), key=lambda item: item[1]))
     claim = "SS/DTAN <= SS/GMR < DTW/GMR < TIME/GMR"
@@ -239,7 +244,10 @@ SECTIONS = {
 }
 
 
-def write_report(path: str | Path, out: str | Path | None = None, title: str = "lfd report", preamble: str = "") -> Path:
+def write_report(
+    path: str | Path, out: str | Path | None = None, title: str = "lfd report", preamble: str = "",
+    filename: str = "report.md",
+) -> Path:
     """Write ``report.md`` and ``figures/`` for the runs under ``path``.
 
     Parameters
@@ -252,6 +260,8 @@ def write_report(path: str | Path, out: str | Path | None = None, title: str = "
         The report's heading.
     preamble : str
         Markdown put under the heading (e.g. how the runs were made and how long they took).
+    filename : str
+        Name of the Markdown file in ``out``.
 
     Returns
     -------
@@ -272,7 +282,8 @@ def write_report(path: str | Path, out: str | Path | None = None, title: str = "
                                  [[row["experiment"], row["label"], row["group"], str(row["error"]).replace("|", "/")[:300]]
                                   for _, row in failed.iterrows()]), ""]
     experiments = table["experiment"].fillna("").astype(str)
-    for experiment in dict.fromkeys(experiments):
+    found = list(dict.fromkeys(experiments))
+    for experiment in [name for name in SECTIONS if name in found] + [name for name in found if name not in SECTIONS]:
         part = table[experiments == experiment]
         heading, section = SECTIONS.get(experiment, (f"Runs{' of ' + experiment if experiment else ''}", None))
         lines += [f"## {heading}", ""]
@@ -281,6 +292,6 @@ def write_report(path: str | Path, out: str | Path | None = None, title: str = "
         except Exception as error:  # noqa: BLE001 - one broken section must not lose the others
             lines.append(f"(this section could not be built: {type(error).__name__}: {error})")
         lines.append("")
-    report = out / "report.md"
+    report = out / filename
     report.write_text("\n".join(lines))
     return report

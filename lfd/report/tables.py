@@ -141,6 +141,7 @@ def summary(table, by: Sequence[str], metrics: Sequence[str], digits: int = 3) -
     ok = table[table["error"] == ""]
     for key, part in ok.groupby(list(by), sort=False, dropna=False):
         key = key if isinstance(key, tuple) else (key,)
+        key = [int(value) if isinstance(value, float) and value.is_integer() else value for value in key]
         rows.append([*key, len(part), *[mean_std(part[metric], digits) for metric in metrics]])
     return markdown_table([*by, "groups", *[METRIC_NAMES.get(metric, metric) for metric in metrics]], rows)
 
