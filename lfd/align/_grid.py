@@ -7,6 +7,7 @@ each demo on its own normalized parameter to a common number of points (:func:`c
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from lfd.demos import Demo, DemoError, DemoSet
@@ -81,19 +82,44 @@ def common_grid(demos: DemoSet, n_points: int | None = None, parameter: str = "a
     n_points = max(demos.lengths) if n_points is None else n_points
     parameter = domain(demos, parameter)
     resample = resample_arc_length if parameter == "arc_length" else resample_time
-    grid = np.linspace(0.0, 1.0, n_points)
-
+    if _all_uniform(demos, n_points, parameter):
+        return demos.stacked()
     series = np.empty((len(demos), n_points, demos.n_dims))
     for index, demo in enumerate(demos):
         try:
             # a demo already uniform in its parameter at the right length is its own resampling: left untouched
-            if demo.n_samples == n_points and np.abs(normalized_parameter(demo, parameter) - grid).max() <= 1e-12:
+            if demo.n_samples == n_points and _uniform_rows(normalized_parameter(demo, parameter)[None]):
                 series[index] = demo.x
             else:
                 series[index] = resample(demo, n_points).x
         except DemoError as error:
             raise DemoError(f"{demos.where(index)} ('{demo.label}') resampling to a common grid: {error}") from None
     return series
+
+
+@numba.njit(cache=True, nogil=True)
+def _uniform_rows(values):  # pragma: no cover - compiled
+    """Whether each row of ``values`` (D, n) is, to 1e-12 relative, uniform from its first to its last entry."""
+    n_rows, n = values.shape
+    for row in range(n_rows):
+        start, span = values[row, 0], values[row, n - 1] - values[row, 0]
+        if not span > 0.0:
+            return False
+        for i in range(n):
+            if abs((values[row, i] - start) / span - i / (n - 1)) > 1e-12:
+                return False
+    return True
+
+
+def _all_uniform(demos: DemoSet, n_points: int, parameter: str) -> bool:
+    """Whether every demo already has ``n_points`` samples uniform in its parameter (one compiled pass)."""
+    if any(length != n_points for length in demos.lengths):
+        return False
+    if parameter == "time":
+        return _uniform_rows(np.stack([demo.t for demo in demos]))
+    if all(demo.s is not None for demo in demos):
+        return _uniform_rows(np.stack([demo.s for demo in demos]))
+    return False
 
 
 def warp_onto(path: np.ndarray, values: np.ndarray, n_reference: int) -> np.ndarray:
