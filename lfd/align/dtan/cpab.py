@@ -180,14 +180,49 @@ class CPA1D(torch.nn.Module):
         affine = self.affine(theta)
         slopes, offsets = affine[..., 0], affine[..., 1]
         knots = torch.linspace(0.0, 1.0, self.n_cells + 1, dtype=points.dtype, device=points.device)
+        with torch.no_grad():
+            first, final = self._route(slopes, offsets, knots, points, time)
+
+        # Time to leave the start cell, for the points that do: log(v_e / v) / a from x to the edge x_e.
+        a = torch.gather(slopes, 1, first)
+        b = torch.gather(offsets, 1, first)
+        v = a * points + b
+        moved = final != first
+        forward = v > 0
+        leave = _travel_time(points, knots[first + forward], v, a, moved)
+        # Time to cross each whole cell, rightward (left edge to right edge) and leftward.
+        v_left = slopes * knots[:-1] + offsets
+        v_right = slopes * knots[1:] + offsets
+        cell_index = torch.arange(self.n_cells, device=points.device)
+        between = (cell_index > torch.minimum(first, final)[..., None]) & (
+            cell_index < torch.maximum(first, final)[..., None]
+        )
+        # Only cells that some point crosses are timed: elsewhere v may vanish at an edge (and 1 / v^2 overflow).
+        right_used = (between & forward[..., None]).any(dim=1)
+        left_used = (between & ~forward[..., None]).any(dim=1)
+        across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, right_used & (v_left > 0) & (v_right > 0))
+        across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, left_used & (v_left < 0) & (v_right < 0))
+        crossing = torch.where(forward[..., None], across_right[:, None, :], across_left[:, None, :])
+        crossed = torch.where(between, crossing, 0.0).sum(-1)
+        # Then flow in the final cell from where the point entered it, for the time left.
+        start = torch.where(moved, knots[final + ~forward], points)
+        rest = torch.where(moved, torch.clamp(time - leave - crossed, min=0.0), torch.full_like(points, time))
+        a = torch.gather(slopes, 1, final)
+        v = a * start + torch.gather(offsets, 1, final)
+        end = start + rest * v * _expm1_ratio(rest * a)
         # Clamp bounds per cell; the end cells are open outward (their fields extend beyond [0, 1]).
         lower = torch.cat([knots.new_full((1,), -torch.inf), knots[1:-1]])
         upper = torch.cat([knots[1:-1], knots.new_full((1,), torch.inf)])
+        return torch.clamp(end, lower[final], upper[final])
 
+    def _route(
+        self, slopes: torch.Tensor, offsets: torch.Tensor, knots: torch.Tensor, points: torch.Tensor, time: float
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Start and final cells of every point's flow (n_warps, n_points), stepping cell by cell (no gradients)."""
         x = points
         remaining = torch.full_like(points, float(time))
-        cells = self.cell_of(points)
-        result = points
+        first = cells = self.cell_of(points)
+        final = cells
         done = torch.zeros_like(points, dtype=torch.bool)
         # A 1-D flow is monotone: a point crosses each knot at most once, so n_cells steps always suffice.
         for _ in range(self.n_cells + 1):
@@ -205,18 +240,15 @@ class CPA1D(torch.nn.Module):
                 (v * v_edge > 0) & ((candidate - edge) * v > 0) & (edge_index > 0) & (edge_index < self.n_cells)
             )
             settled = ~done & ~leaves
-            result = torch.where(settled, torch.clamp(candidate, lower[cells], upper[cells]), result)
+            final = torch.where(settled, cells, final)
             done = done | settled
             if bool(done.all()):
                 break
-            # Time to reach the edge: log(v_e / v) / a = (h / v) log1p(u) / u with h = x_e - x, u = (v_e - v) / v.
-            safe_v = torch.where(leaves, v, 1.0)
-            ratio = torch.where(leaves, (v_edge - v) / safe_v, 0.0)
-            hit = (edge - x) / safe_v * _log1p_ratio(ratio)
+            hit = _travel_time(x, edge, v, a, leaves)
             x = torch.where(leaves, edge, x)
             remaining = torch.where(leaves, torch.clamp(remaining - hit, min=0.0), remaining)
             cells = torch.where(leaves, edge_index + forward.long() - 1, cells)
-        return result
+        return first, final
 
     def grid(self, n_points: int) -> torch.Tensor:
         """The uniform grid ``linspace(0, 1, n_points)`` on the basis' device and dtype, shape (n_points,)."""
@@ -248,6 +280,17 @@ def resample(signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
     return low + weight * (high - low)
 
 
+def _travel_time(
+    origin: torch.Tensor, target: torch.Tensor, v: torch.Tensor, a: torch.Tensor, valid: torch.Tensor
+) -> torch.Tensor:
+    """Time to flow from ``origin`` to ``target`` in one cell, ``log(v_target / v) / a = (h / v) log1p(u) / u`` with
+    ``h = target - origin`` and ``u = a h / v``; where ``valid`` is False (it never gets there) the value is finite
+    and meaningless, with finite gradients."""
+    safe_v = torch.where(valid, v, 1.0)
+    gap = target - origin
+    return gap / safe_v * _log1p_ratio(torch.where(valid, a * gap / safe_v, 0.0))
+
+
 def _expm1_ratio(z: torch.Tensor) -> torch.Tensor:
     """``(e^z - 1) / z`` with its limit 1 at 0, finite with finite gradients everywhere."""
     small = z.abs() < _SERIES_BELOW
@@ -258,5 +301,5 @@ def _expm1_ratio(z: torch.Tensor) -> torch.Tensor:
 def _log1p_ratio(u: torch.Tensor) -> torch.Tensor:
     """``log(1 + u) / u`` for ``u > -1`` with its limit 1 at 0, finite with finite gradients everywhere."""
     small = u.abs() < _SERIES_BELOW
-    safe = torch.where(small, 1.0, torch.clamp(u, min=-1.0 + 1e-12))
+    safe = torch.where(small, 1.0, torch.clamp(u, min=-1.0 + torch.finfo(u.dtype).eps))
     return torch.where(small, 1.0 - u / 2.0 + u * u / 3.0, torch.log1p(safe) / safe)

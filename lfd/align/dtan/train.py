@@ -136,8 +136,11 @@ def train_dtan(
     target = resolve_device(device)
 
     deterministic = torch.are_deterministic_algorithms_enabled()
+    threads = torch.get_num_threads()
     if target.type == "cpu":
+        # Deterministic kernels, and one thread: the tensors are small, so threads only add overhead and contention.
         torch.use_deterministic_algorithms(True)
+        torch.set_num_threads(1)
     try:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(seed)
@@ -168,6 +171,7 @@ def train_dtan(
             warped = resample(original, positions64)
     finally:
         torch.use_deterministic_algorithms(deterministic)
+        torch.set_num_threads(threads)
     return DTANTraining(
         aligned=warped.cpu().numpy().transpose(0, 2, 1).copy(),
         positions=positions64.cpu().numpy(),
