@@ -181,7 +181,9 @@ def _write(root: Path, repo_id: str, fps: int, features: dict, robot_type: str |
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
     with _without_image_embedding():
-        dataset = LeRobotDataset.create(repo_id, fps, features, root=root, robot_type=robot_type, use_videos=False)
+        dataset = LeRobotDataset.create(
+            repo_id, fps, features, root=root, robot_type=robot_type, use_videos=False, video_backend="pyav"
+        )
         _remember_task_indices(dataset.meta)
         try:
             for done, (_, task, demo) in enumerate(episodes, start=1):
