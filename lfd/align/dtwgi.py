@@ -131,7 +131,7 @@ def dtw_gi(
     previous = None
     converged = False
     for n_rounds in range(1, max_rounds + 1):
-        path, distance = dtw_path(x, y @ rotation.T + offset)
+        path, _ = dtw_path(x, y @ rotation.T + offset, be="numpy")  # be: tslearn else prints the arrays to pick one
         path = np.asarray(path, dtype=np.intp)
         if previous is not None and np.array_equal(path, previous):
             converged = True

@@ -134,7 +134,7 @@ class GMR(Aligner):
             raise DemoError(f"set '{demos.name}' has {len(demos)} demos; reference {self.reference} does not exist")
         reference = demos[self.reference].x
         size = len(reference)
-        paths = [np.asarray(dtw_path(reference, demo.x)[0], dtype=np.intp) for demo in demos]
+        paths = [np.asarray(dtw_path(reference, demo.x, be="numpy")[0], dtype=np.intp) for demo in demos]
         warped = [warp_onto(path, demo.x, size) for path, demo in zip(paths, demos, strict=True)]
         return "dtw", [np.linspace(0.0, 1.0, size)] * len(demos), warped, paths
 
