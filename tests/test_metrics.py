@@ -8,8 +8,11 @@ from multiSyncPy import synchrony_metrics
 from scipy.signal import hilbert
 
 from lfd.align import DBA, GMR, Alignment, Euclidean
+from lfd.align._grid import common_grid
 from lfd.demos import DemoError, DemoSet
 from lfd.metrics import alignment_metrics, dtw_score, entropy, hausdorff, l2, rho, sncsd, synchrony
+from lfd.metrics.synchrony import stretch
+from lfd.sampling import sample_set
 
 
 @pytest.fixture(scope="module")
@@ -96,14 +99,47 @@ def test_alignment_metrics_is_a_flat_dict_of_the_paper_metrics(aligner, wave_set
     values = alignment_metrics(alignment, wave_set)
     assert set(values) == {"rho", "entropy", "sncsd", "l2", "hausdorff", "dtw", "truth_hausdorff", "truth_dtw"}
     assert all(isinstance(value, float) and np.isfinite(value) for value in values.values())
+    # T2 (default): each demo on its own normalized time, 1000 points, against the barycenter stretched to 1000
+    demos, barycenter = common_grid(wave_set, 1000), stretch(alignment.barycenter, 1000)
+    assert demos.shape == (4, 1000, 2)
+    for key in ("rho", "entropy", "sncsd"):
+        expected = np.mean([_direct(demo, barycenter, key) for demo in demos])
+        assert values[key] == pytest.approx(expected, abs=1e-12)
+    assert values["l2"] == pytest.approx(np.mean([np.linalg.norm(demo - barycenter, axis=1).sum() for demo in demos]))
+    # the method's aligned copies on request
+    aligned = alignment_metrics(alignment, wave_set, against="aligned", n_points=None)
     expected = synchrony(alignment.aligned, alignment.barycenter)
-    assert {key: values[key] for key in expected} == expected
+    assert {key: aligned[key] for key in expected} == expected
     # T3's d_H and d_DTW: the barycenter against each demonstration as given to the aligner, averaged
     assert values["hausdorff"] == pytest.approx(np.mean([hausdorff(alignment.barycenter, d.x) for d in wave_set]))
     assert values["dtw"] == pytest.approx(np.mean([dtw_score(alignment.barycenter, d.x) for d in wave_set]))
     assert values["truth_hausdorff"] == pytest.approx(hausdorff(alignment.barycenter, wave_set.truth))
     no_truth = alignment_metrics(alignment, wave_set.replace_demos(wave_set.demos, truth=None))
     assert "truth_hausdorff" not in no_truth and "truth_dtw" not in no_truth
+
+
+def test_dtw_warped_copies_score_better_than_the_demos_themselves(wave_set):
+    """Why the T2 reading matters: DBA's copies are warped onto its barycenter, the demos are not."""
+    alignment = DBA(n_points=100).fit(wave_set)
+    demos = alignment_metrics(alignment, wave_set)
+    aligned = alignment_metrics(alignment, wave_set, against="aligned")
+    assert aligned["l2"] < 0.5 * demos["l2"]
+
+
+def test_after_spatial_sampling_demos_are_compared_on_arc_length():
+    """One path, other timing laws: on normalized arc length every demo is the barycenter, on time it is not."""
+    u = np.linspace(0.0, 1.0, 400)
+    xs = [np.column_stack([tau, np.sin(np.pi * tau)]) for tau in (u, u**2, u**0.5)]
+    raw = DemoSet.from_arrays(xs, name="timing")
+    sampled = sample_set(raw, delta=0.005)
+    arc = alignment_metrics(Euclidean(n_points=200).fit(sampled), sampled)
+    time = alignment_metrics(Euclidean(n_points=200).fit(raw), raw)
+    assert arc["l2"] < 0.05 * time["l2"] and arc["sncsd"] > time["sncsd"]
+
+
+def test_alignment_metrics_refuses_an_unknown_reading(wave_set):
+    with pytest.raises(ValueError, match="against must be one of"):
+        alignment_metrics(Euclidean().fit(wave_set), wave_set, against="warped")
 
 
 def test_alignment_metrics_refuses_a_foreign_set(wave_set):

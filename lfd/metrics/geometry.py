@@ -61,4 +61,4 @@ def dtw_score(a: np.ndarray, b: np.ndarray) -> float:
     a, b = _points(a, "dtw_score: a"), _points(b, "dtw_score: b")
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"dtw_score: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
-    return float(dtw(a, b) ** 2)
+    return float(dtw(a, b, be="numpy") ** 2)  # be: else tslearn prints both arrays to pick a backend

@@ -1,4 +1,18 @@
-"""All the metrics of one alignment as a flat dict: synchrony (SPEC §5) and geometry (paper Sec. IV-C)."""
+"""All the metrics of one alignment as a flat dict: synchrony (SPEC §5) and geometry (paper Sec. IV-C).
+
+Which series the synchrony metrics compare with the barycenter (``against``):
+
+- ``"demos"`` (default, the reading that fits the paper's Table II): each demonstration in its own domain, i.e. on
+  its normalized time, or on its normalized arc length after spatial sampling, resampled to ``n_points`` (1000, the
+  LASA recording length; the paper: "trajectories have been resampled in this section"), against the barycenter
+  resampled to the same length. Evidence: the paper gives EUC, DTWGI and DTAN almost the same l2 (92.25, 92.17,
+  92.25 in time; 66.97, 67.63, 66.97 in arc length) and DBA a worse one (105.3, 69.1); had the methods' DTW-warped
+  copies been compared, DBA and DTWGI would score far below EUC (their copies are warped onto the barycenter: l2
+  3.7 against EUC's 22.9 on the same runs). And l2 ~ 92 for unit-box LASA shapes is about 0.09 per point over 1000
+  points. So the metrics measure how well one barycenter represents the demonstrations as they are in each domain.
+- ``"aligned"``: the method's own aligned copies (``Alignment.aligned``), e.g. DBA's demos carried along their DTW
+  paths: how well the method warped them.
+"""
 
 from __future__ import annotations
 
@@ -8,15 +22,24 @@ import numpy as np
 
 from lfd.demos import DemoError, DemoSet
 from lfd.metrics.geometry import dtw_score, hausdorff
-from lfd.metrics.synchrony import synchrony
+from lfd.metrics.synchrony import stretch, synchrony
 
 if TYPE_CHECKING:
     from lfd.align.base import Alignment
 
-__all__ = ["alignment_metrics"]
+__all__ = ["AGAINST", "alignment_metrics"]
+
+#: What the synchrony metrics compare with the barycenter.
+AGAINST = ("demos", "aligned")
 
 
-def alignment_metrics(alignment: Alignment, demos: DemoSet, truth: np.ndarray | None = None) -> dict[str, float]:
+def alignment_metrics(
+    alignment: Alignment,
+    demos: DemoSet,
+    truth: np.ndarray | None = None,
+    against: str = "demos",
+    n_points: int | None = 1000,
+) -> dict[str, float]:
     """Every metric of an alignment.
 
     Parameters
@@ -27,24 +50,40 @@ def alignment_metrics(alignment: Alignment, demos: DemoSet, truth: np.ndarray | 
         The demonstrations exactly as they were given to the aligner (raw, or after spatial sampling).
     truth : array, shape (n_points, n_dims), optional
         The true path; defaults to ``demos.truth``.
+    against : {"demos", "aligned"}
+        What the synchrony metrics compare with the barycenter (module docstring): ``"demos"``, each demo on its own
+        normalized parameter (arc length when the demos carry ``s``, else time; ``lfd.align._grid.common_grid``),
+        or ``"aligned"``, the method's aligned copies (on their normalized index).
+    n_points : int, optional
+        Both the compared series and the barycenter are resampled to this length first (1000: the paper's T2 scale);
+        None keeps the series' length (the longest demo's with ``"demos"``) and stretches the shorter of each pair.
 
     Returns
     -------
     dict of float
-        - ``rho``, ``entropy``, ``sncsd``, ``l2``: each aligned demo against the barycenter, per dimension, averaged
-          (:func:`lfd.metrics.synchrony.synchrony`).
+        - ``rho``, ``entropy``, ``sncsd``, ``l2``: each compared series against the barycenter, per dimension,
+          averaged over dimensions and demos (:func:`lfd.metrics.synchrony.synchrony`).
         - ``hausdorff``, ``dtw``: the paper's T3 d_H and d_DTW, which take "as a ground truth the computed
-          barycenter": the barycenter against each demonstration as given to the aligner (its own samples, not the
-          aligned copy), averaged over demos. So d_DTW grows with the demos' number of samples, as the paper notes
-          for small SS steps.
+          barycenter": the barycenter against each demonstration as given to the aligner (its own samples, not
+          resampled), averaged over demos. So d_DTW grows with the demos' number of samples, as the paper notes for
+          small SS steps.
         - ``truth_hausdorff``, ``truth_dtw``: the barycenter against the true path, when one is known.
     """
+    from lfd.align._grid import common_grid  # lfd.align imports the aligners (and torch): only when measuring
+
+    if against not in AGAINST:
+        raise ValueError(f"metrics: against must be one of {AGAINST}, got {against!r}")
     if len(alignment.aligned) != len(demos):
         raise DemoError(
             f"metrics: the alignment has {len(alignment.aligned)} aligned demos but set '{demos.name}' has {len(demos)}"
         )
-    barycenter = alignment.barycenter
-    out = synchrony(alignment.aligned, barycenter)
+    barycenter = np.asarray(alignment.barycenter, dtype=np.float64)
+    if against == "demos":
+        series = common_grid(demos, n_points)
+    else:
+        series = np.asarray(alignment.aligned, dtype=np.float64)
+        series = series if n_points is None else np.stack([stretch(copy, n_points) for copy in series])
+    out = synchrony(series, barycenter if n_points is None else stretch(barycenter, n_points))
     out["hausdorff"] = float(np.mean([hausdorff(barycenter, demo.x) for demo in demos]))
     out["dtw"] = float(np.mean([dtw_score(barycenter, demo.x) for demo in demos]))
     truth = demos.truth if truth is None else truth

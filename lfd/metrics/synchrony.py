@@ -1,6 +1,7 @@
 """Synchrony of aligned demonstrations with their barycenter: rho, symbolic entropy, snCSD (multiSyncPy), and l2.
 
-SPEC §5: each aligned demo is compared with the barycenter, one spatial dimension at a time as a two-signal group
+SPEC §5: each demo (as :func:`lfd.metrics.alignment_metrics` chooses it: the demos on their own parameter, or the
+method's aligned copies) is compared with the barycenter, one spatial dimension at a time as a two-signal group
 (shape (2, n_points), multiSyncPy's (signals, time)), and the values are averaged over dimensions and demos. Two
 series of different lengths are first resampled to the longer length by linear interpolation on the normalized
 index. A dimension in which either signal is constant (AutoLab's z) has no phase or spectrum and is left out of the
@@ -18,11 +19,30 @@ import numpy as np
 from multiSyncPy import synchrony_metrics
 from scipy.signal import hilbert
 
-__all__ = ["entropy", "equal_length", "l2", "rho", "sncsd", "synchrony"]
+__all__ = ["entropy", "equal_length", "l2", "rho", "sncsd", "stretch", "synchrony"]
+
+
+def stretch(series: np.ndarray, n_points: int) -> np.ndarray:
+    """A series resampled to ``n_points`` by linear interpolation on its normalized index.
+
+    Parameters
+    ----------
+    series : array, shape (n_samples, n_dims)
+    n_points : int
+
+    Returns
+    -------
+    array, shape (n_points, n_dims)
+        ``series`` itself when it already has ``n_points`` samples.
+    """
+    if len(series) == n_points:
+        return series
+    grid, knots = np.linspace(0.0, 1.0, n_points), np.linspace(0.0, 1.0, len(series))
+    return np.stack([np.interp(grid, knots, column) for column in series.T], axis=1)
 
 
 def equal_length(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Both series at the longer one's length, by linear interpolation on the normalized index.
+    """Both series at the longer one's length, by linear interpolation on the normalized index (:func:`stretch`).
 
     Parameters
     ----------
@@ -41,15 +61,7 @@ def equal_length(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     if a.ndim != 2 or b.ndim != 2 or a.shape[1] != b.shape[1] or min(len(a), len(b)) < 2:
         raise ValueError(f"synchrony: expected two (n, n_dims) series with n >= 2, got {a.shape} and {b.shape}")
     n = max(len(a), len(b))
-    grid = np.linspace(0.0, 1.0, n)
-
-    def stretch(series: np.ndarray) -> np.ndarray:
-        if len(series) == n:
-            return series
-        knots = np.linspace(0.0, 1.0, len(series))
-        return np.stack([np.interp(grid, knots, column) for column in series.T], axis=1)
-
-    return stretch(a), stretch(b)
+    return stretch(a, n), stretch(b, n)
 
 
 def _per_dimension(a: np.ndarray, b: np.ndarray, metric) -> float:  # noqa: ANN001 - a function of (2, n) data

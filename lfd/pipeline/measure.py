@@ -29,19 +29,26 @@ class AlignmentMetrics:
     ----------
     names : list of str, optional
         Keep only these metrics (all when omitted).
+    against : {"demos", "aligned"}
+        What the synchrony metrics compare with the barycenter: each demo on its own normalized parameter (the
+        reading that fits the paper's Table II) or the method's aligned copies.
+    n_points : int, optional
+        Length both are resampled to first (1000: the paper's T2 scale); None keeps their lengths.
     """
 
     name = "alignment"
 
-    def __init__(self, names: Sequence[str] | None = None) -> None:
+    def __init__(self, names: Sequence[str] | None = None, against: str = "demos", n_points: int | None = 1000) -> None:
         self.names = None if names is None else [str(name) for name in names]
+        self.against = str(against)
+        self.n_points = None if n_points is None else int(n_points)
 
     def __call__(self, alignment, demos: DemoSet) -> dict[str, float]:
         from lfd.metrics import alignment_metrics
 
         if alignment is None:
             raise ValueError("alignment metrics need an align stage")
-        values = alignment_metrics(alignment, demos, truth=demos.truth)
+        values = alignment_metrics(alignment, demos, truth=demos.truth, against=self.against, n_points=self.n_points)
         if self.names is not None:
             values = {key: values[key] for key in self.names if key in values}
         return {key: float(value) for key, value in values.items()}
@@ -105,10 +112,10 @@ class RunTimes:
 
         def cdtw(t_a, x_a, x_b):
             radius = max(1, int(round(self.band * max(len(x_a), len(x_b)))))
-            return dtw(x_a, x_b, global_constraint="sakoe_chiba", sakoe_chiba_radius=radius)
+            return dtw(x_a, x_b, global_constraint="sakoe_chiba", sakoe_chiba_radius=radius, be="numpy")
 
         methods = {
-            "dtw": lambda t_a, x_a, x_b: dtw(x_a, x_b),
+            "dtw": lambda t_a, x_a, x_b: dtw(x_a, x_b, be="numpy"),  # be: else tslearn prints the arrays
             "cdtw": cdtw,
             "fastdtw": lambda t_a, x_a, x_b: fastdtw(x_a, x_b, radius=self.fastdtw_radius, dist=euclidean),
         }
