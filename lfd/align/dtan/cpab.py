@@ -159,7 +159,7 @@ class CPA1D(torch.nn.Module):
         return slope * points + offset
 
     def integrate(self, theta: torch.Tensor, points: torch.Tensor, time: float = 1.0) -> torch.Tensor:
-        """Closed-form flow ``psi_theta(x, time)`` of each warp's points, cell by cell.
+        """Closed-form flow ``psi_theta(x, time)`` of each warp's points, all cells at once.
 
         Parameters
         ----------
@@ -173,82 +173,87 @@ class CPA1D(torch.nn.Module):
         -------
         tensor, shape (n_warps, n_points)
             Where each point is after ``time``; differentiable in ``theta`` and ``points``.
+
+        Notes
+        -----
+        A point in cell ``c`` with ``v > 0`` reaches its right edge (knot ``c + 1``) after ``t_0``, and knot ``k``
+        after ``t_0 + P_k - P_{c+1}``, where ``P`` is the prefix sum over cells of the time to cross each one;
+        a cell that cannot be crossed within ``time`` (the velocity changes sign in it, or it is too slow) counts as
+        longer than ``time``, so the knots beyond it are never reached. The final cell is then the start cell plus
+        the number of knots reached before ``time`` (leftward flows likewise); the routing is done without
+        gradients, and the differentiable flow follows the route: leave the start cell, cross the cells between,
+        flow in the final cell for the time left.
         """
         n_warps = theta.shape[0]
+        n_cells = self.n_cells
         if points.ndim == 1:
             points = points.expand(n_warps, -1)
         affine = self.affine(theta)
         slopes, offsets = affine[..., 0], affine[..., 1]
-        knots = torch.linspace(0.0, 1.0, self.n_cells + 1, dtype=points.dtype, device=points.device)
-        with torch.no_grad():
-            first, final = self._route(slopes, offsets, knots, points, time)
-
-        # Time to leave the start cell, for the points that do: log(v_e / v) / a from x to the edge x_e.
-        a = torch.gather(slopes, 1, first)
-        b = torch.gather(offsets, 1, first)
+        knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=points.dtype, device=points.device)
+        first = self.cell_of(points)
+        a, b = torch.gather(affine, 1, first[..., None].expand(-1, -1, 2)).unbind(-1)
         v = a * points + b
-        moved = final != first
         forward = v > 0
-        leave = _travel_time(points, knots[first + forward], v, a, moved)
-        # Time to cross each whole cell, rightward (left edge to right edge) and leftward.
+        edge_index = first + forward
+        edge = knots[edge_index]
         v_left = slopes * knots[:-1] + offsets
         v_right = slopes * knots[1:] + offsets
-        cell_index = torch.arange(self.n_cells, device=points.device)
-        between = (cell_index > torch.minimum(first, final)[..., None]) & (
-            cell_index < torch.maximum(first, final)[..., None]
+        with torch.no_grad():
+            # Time to cross each whole cell, rightward (left edge to right edge) and leftward, where it can be
+            # crossed at all; a cell that cannot be crossed within time counts as slow (time + 1), so that
+            # nothing passes it.
+            slow = float(time) + 1.0
+            across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, (v_left > 0) & (v_right > 0))
+            across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, (v_left < 0) & (v_right < 0))
+            crossable_right = (v_left > 0) & (v_right > 0) & (across_right < time)
+            crossable_left = (v_left < 0) & (v_right < 0) & (across_left < time)
+            v_edge = a * edge + b
+            # It leaves through the edge it moves toward when the velocity keeps its sign up to it, and never
+            # out of [0, 1] (with a zero boundary v_edge is 0 there; without, the end cells extend outward).
+            reaches = (v * v_edge > 0) & (edge_index > 0) & (edge_index < n_cells)
+            leave = _travel_time(points, edge, v, a, reaches)
+            leaves = reaches & (leave < time)
+            right = torch.where(crossable_right, across_right, slow)
+            left = torch.where(crossable_left, across_left, slow)
+            zero = right.new_zeros(n_warps, 1)
+            prefix_right = torch.cat([zero, right.cumsum(1)], 1)  # (n_warps, n_cells + 1): time from knot 0 to knot k
+            prefix_left = torch.cat([zero, left.cumsum(1)], 1)
+            knot_index = torch.arange(n_cells + 1, device=points.device)
+            # Rightward, knot k (c < k < n_cells) is reached at leave + P[k] - P[c + 1].
+            entry = torch.gather(prefix_right, 1, first + 1)
+            at = leave[..., None] + prefix_right[:, None, :] - entry[..., None]
+            passed_right = ((knot_index > first[..., None]) & (knot_index < n_cells) & (at < time)).sum(-1)
+            # Leftward, knot k (0 < k <= c) is reached at leave + Q[c] - Q[k].
+            entry = torch.gather(prefix_left, 1, first)
+            at = leave[..., None] + entry[..., None] - prefix_left[:, None, :]
+            passed_left = ((knot_index <= first[..., None]) & (knot_index > 0) & (at < time)).sum(-1)
+            final = first + torch.where(leaves, torch.where(forward, passed_right, -passed_left), 0)
+            moved = final != first
+        # With gradients now, and only where used: elsewhere v may vanish at an edge (and 1 / v^2 overflow).
+        leave = _travel_time(points, edge, v, a, moved)
+        across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, crossable_right)
+        across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, crossable_left)
+        # Time spent crossing the cells strictly between the first and the final one, from the prefix sums.
+        zero = v_left.new_zeros(n_warps, 1)
+        prefixes = torch.cat(
+            [zero, torch.where(crossable_right, across_right, 0.0).cumsum(1), zero,
+             torch.where(crossable_left, across_left, 0.0).cumsum(1)], 1
         )
-        # Only cells that some point crosses are timed: elsewhere v may vanish at an edge (and 1 / v^2 overflow).
-        right_used = (between & forward[..., None]).any(dim=1)
-        left_used = (between & ~forward[..., None]).any(dim=1)
-        across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, right_used & (v_left > 0) & (v_right > 0))
-        across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, left_used & (v_left < 0) & (v_right < 0))
-        crossing = torch.where(forward[..., None], across_right[:, None, :], across_left[:, None, :])
-        crossed = torch.where(between, crossing, 0.0).sum(-1)
+        shift = torch.where(forward, 0, n_cells + 1)
+        high = torch.where(forward, final, first) + shift
+        low = torch.where(forward, first + 1, final + 1) + shift
+        crossed = torch.gather(prefixes, 1, high) - torch.gather(prefixes, 1, low)
         # Then flow in the final cell from where the point entered it, for the time left.
         start = torch.where(moved, knots[final + ~forward], points)
         rest = torch.where(moved, torch.clamp(time - leave - crossed, min=0.0), torch.full_like(points, time))
-        a = torch.gather(slopes, 1, final)
-        v = a * start + torch.gather(offsets, 1, final)
+        a, b = torch.gather(affine, 1, final[..., None].expand(-1, -1, 2)).unbind(-1)
+        v = a * start + b
         end = start + rest * v * _expm1_ratio(rest * a)
         # Clamp bounds per cell; the end cells are open outward (their fields extend beyond [0, 1]).
         lower = torch.cat([knots.new_full((1,), -torch.inf), knots[1:-1]])
         upper = torch.cat([knots[1:-1], knots.new_full((1,), torch.inf)])
         return torch.clamp(end, lower[final], upper[final])
-
-    def _route(
-        self, slopes: torch.Tensor, offsets: torch.Tensor, knots: torch.Tensor, points: torch.Tensor, time: float
-    ) -> tuple[torch.Tensor, torch.Tensor]:
-        """Start and final cells of every point's flow (n_warps, n_points), stepping cell by cell (no gradients)."""
-        x = points
-        remaining = torch.full_like(points, float(time))
-        first = cells = self.cell_of(points)
-        final = cells
-        done = torch.zeros_like(points, dtype=torch.bool)
-        # A 1-D flow is monotone: a point crosses each knot at most once, so n_cells steps always suffice.
-        for _ in range(self.n_cells + 1):
-            a = torch.gather(slopes, 1, cells)
-            b = torch.gather(offsets, 1, cells)
-            v = a * x + b
-            forward = v > 0
-            edge_index = cells + forward
-            edge = knots[edge_index]
-            v_edge = a * edge + b
-            candidate = x + remaining * v * _expm1_ratio(remaining * a)
-            # The point leaves through the edge it moves toward when it would pass it, which needs the velocity to
-            # keep its sign up to the edge, and never happens out of [0, 1] (with a zero boundary v_edge is 0 there).
-            leaves = (
-                (v * v_edge > 0) & ((candidate - edge) * v > 0) & (edge_index > 0) & (edge_index < self.n_cells)
-            )
-            settled = ~done & ~leaves
-            final = torch.where(settled, cells, final)
-            done = done | settled
-            if bool(done.all()):
-                break
-            hit = _travel_time(x, edge, v, a, leaves)
-            x = torch.where(leaves, edge, x)
-            remaining = torch.where(leaves, torch.clamp(remaining - hit, min=0.0), remaining)
-            cells = torch.where(leaves, edge_index + forward.long() - 1, cells)
-        return first, final
 
     def grid(self, n_points: int) -> torch.Tensor:
         """The uniform grid ``linspace(0, 1, n_points)`` on the basis' device and dtype, shape (n_points,)."""
