@@ -24,11 +24,12 @@ from __future__ import annotations
 
 import numpy as np
 import torch
+from torch.autograd.function import once_differentiable
 
 __all__ = ["CPA1D", "resample", "velocity_basis"]
 
-# Below these magnitudes the series of expm1(z)/z and log1p(u)/u replace the ratios (errors ~z^3, far below 1e-16).
-_SERIES_BELOW = 1e-5
+# Below this magnitude the series of the derivatives' ratios replace their closed forms, which cancel badly near 0.
+_SERIES_BELOW = 1e-3
 
 
 def velocity_basis(n_cells: int, zero_boundary: bool = True) -> np.ndarray:
@@ -172,92 +173,175 @@ class CPA1D(torch.nn.Module):
         Returns
         -------
         tensor, shape (n_warps, n_points)
-            Where each point is after ``time``; differentiable in ``theta`` and ``points``.
+            Where each point is after ``time``, in the dtype of ``points``; differentiable in ``theta`` and
+            ``points`` (analytic gradients, :class:`_Flow`).
 
         Notes
         -----
         A point in cell ``c`` with ``v > 0`` reaches its right edge (knot ``c + 1``) after ``t_0``, and knot ``k``
         after ``t_0 + P_k - P_{c+1}``, where ``P`` is the prefix sum over cells of the time to cross each one;
         a cell that cannot be crossed within ``time`` (the velocity changes sign in it, or it is too slow) counts as
-        longer than ``time``, so the knots beyond it are never reached. The final cell is then the start cell plus
-        the number of knots reached before ``time`` (leftward flows likewise); the routing is done without
-        gradients, and the differentiable flow follows the route: leave the start cell, cross the cells between,
-        flow in the final cell for the time left.
+        longer than ``time``, so the knots beyond it are never reached. The final cell is the start cell plus the
+        number of knots reached before ``time`` (leftward flows likewise); the point then flows in the final cell,
+        from where it entered it, for the time left. The computation is done in float64.
         """
-        n_warps = theta.shape[0]
-        n_cells = self.n_cells
         if points.ndim == 1:
-            points = points.expand(n_warps, -1)
-        affine = self.affine(theta)
-        slopes, offsets = affine[..., 0], affine[..., 1]
-        knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=points.dtype, device=points.device)
-        first = self.cell_of(points)
-        a, b = torch.gather(affine, 1, first[..., None].expand(-1, -1, 2)).unbind(-1)
-        v = a * points + b
-        forward = v > 0
-        edge_index = first + forward
-        edge = knots[edge_index]
-        v_left = slopes * knots[:-1] + offsets
-        v_right = slopes * knots[1:] + offsets
-        with torch.no_grad():
-            # Time to cross each whole cell, rightward (left edge to right edge) and leftward, where it can be
-            # crossed at all; a cell that cannot be crossed within time counts as slow (time + 1), so that
-            # nothing passes it.
-            slow = float(time) + 1.0
-            across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, (v_left > 0) & (v_right > 0))
-            across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, (v_left < 0) & (v_right < 0))
-            crossable_right = (v_left > 0) & (v_right > 0) & (across_right < time)
-            crossable_left = (v_left < 0) & (v_right < 0) & (across_left < time)
-            v_edge = a * edge + b
-            # It leaves through the edge it moves toward when the velocity keeps its sign up to it, and never
-            # out of [0, 1] (with a zero boundary v_edge is 0 there; without, the end cells extend outward).
-            reaches = (v * v_edge > 0) & (edge_index > 0) & (edge_index < n_cells)
-            leave = _travel_time(points, edge, v, a, reaches)
-            leaves = reaches & (leave < time)
-            right = torch.where(crossable_right, across_right, slow)
-            left = torch.where(crossable_left, across_left, slow)
-            zero = right.new_zeros(n_warps, 1)
-            prefix_right = torch.cat([zero, right.cumsum(1)], 1)  # (n_warps, n_cells + 1): time from knot 0 to knot k
-            prefix_left = torch.cat([zero, left.cumsum(1)], 1)
-            knot_index = torch.arange(n_cells + 1, device=points.device)
-            # Rightward, knot k (c < k < n_cells) is reached at leave + P[k] - P[c + 1].
-            entry = torch.gather(prefix_right, 1, first + 1)
-            at = leave[..., None] + prefix_right[:, None, :] - entry[..., None]
-            passed_right = ((knot_index > first[..., None]) & (knot_index < n_cells) & (at < time)).sum(-1)
-            # Leftward, knot k (0 < k <= c) is reached at leave + Q[c] - Q[k].
-            entry = torch.gather(prefix_left, 1, first)
-            at = leave[..., None] + entry[..., None] - prefix_left[:, None, :]
-            passed_left = ((knot_index <= first[..., None]) & (knot_index > 0) & (at < time)).sum(-1)
-            final = first + torch.where(leaves, torch.where(forward, passed_right, -passed_left), 0)
-            moved = final != first
-        # With gradients now, and only where used: elsewhere v may vanish at an edge (and 1 / v^2 overflow).
-        leave = _travel_time(points, edge, v, a, moved)
-        across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, crossable_right)
-        across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, crossable_left)
-        # Time spent crossing the cells strictly between the first and the final one, from the prefix sums.
-        zero = v_left.new_zeros(n_warps, 1)
-        prefixes = torch.cat(
-            [zero, torch.where(crossable_right, across_right, 0.0).cumsum(1), zero,
-             torch.where(crossable_left, across_left, 0.0).cumsum(1)], 1
-        )
-        shift = torch.where(forward, 0, n_cells + 1)
-        high = torch.where(forward, final, first) + shift
-        low = torch.where(forward, first + 1, final + 1) + shift
-        crossed = torch.gather(prefixes, 1, high) - torch.gather(prefixes, 1, low)
-        # Then flow in the final cell from where the point entered it, for the time left.
-        start = torch.where(moved, knots[final + ~forward], points)
-        rest = torch.where(moved, torch.clamp(time - leave - crossed, min=0.0), torch.full_like(points, time))
-        a, b = torch.gather(affine, 1, final[..., None].expand(-1, -1, 2)).unbind(-1)
-        v = a * start + b
-        end = start + rest * v * _expm1_ratio(rest * a)
-        # Clamp bounds per cell; the end cells are open outward (their fields extend beyond [0, 1]).
-        lower = torch.cat([knots.new_full((1,), -torch.inf), knots[1:-1]])
-        upper = torch.cat([knots[1:-1], knots.new_full((1,), torch.inf)])
-        return torch.clamp(end, lower[final], upper[final])
+            points = points.expand(theta.shape[0], -1)
+        return _Flow.apply(self.affine(theta), points, self.n_cells, float(time))
 
     def grid(self, n_points: int) -> torch.Tensor:
         """The uniform grid ``linspace(0, 1, n_points)`` on the basis' device and dtype, shape (n_points,)."""
         return torch.linspace(0.0, 1.0, n_points, dtype=self.basis.dtype, device=self.basis.device)
+
+
+class _Flow(torch.autograd.Function):
+    """``psi(x, time)`` from the per-cell fields ``affine`` (n_warps, n_cells, 2) and the points (n_warps, n_points).
+
+    The forward pass routes and integrates in closed form (:meth:`CPA1D.integrate`); the backward pass uses the
+    analytic derivatives of the flow. A point that stays in its cell ``(a, b)`` ends at
+    ``psi = e^{ta} x + b t E(ta)`` with ``E(z) = (e^z - 1) / z``, so ``dpsi/dx = e^{ta}``, ``dpsi/db = t E(ta)``,
+    ``dpsi/da = t e^{ta} x + b t^2 E'(ta)``. A point that moves ends at the flow in its final cell from the entry knot
+    for the time left, ``r = time - (travel times through the cells before)``; then ``dpsi/dr = v(psi)``, and a
+    travel time ``T = int_p^q dy / v(y)`` through a cell has ``dT/db = -(q - p) / (v_p v_q)`` and
+    ``dT/da = -int_p^q y / v^2 dy = -(p h / (v_p v_q) + h^2 / v_p^2 G(a h / v_p))``, with ``h = q - p`` and
+    ``G(u) = (log1p(u) - u / (1 + u)) / u^2``; the start point's own travel time gives ``dpsi/dx = v(psi) / v(x)``.
+    """
+
+    @staticmethod
+    def forward(ctx, affine: torch.Tensor, points: torch.Tensor, n_cells: int, time: float) -> torch.Tensor:
+        dtype = points.dtype
+        affine = affine.detach().double()
+        x = points.detach().double()
+        n_warps = affine.shape[0]
+        slopes, offsets = affine[..., 0], affine[..., 1]
+        knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype, device=x.device)
+        first = torch.clamp(torch.floor(x * n_cells), 0, n_cells - 1).long()
+        a, b = torch.gather(affine, 1, first[..., None].expand(-1, -1, 2)).unbind(-1)
+        v = a * x + b
+        forward = v > 0
+        edge_index = first + forward
+        edge = knots[edge_index]
+        v_edge = a * edge + b
+        v_left = slopes * knots[:-1] + offsets
+        v_right = slopes * knots[1:] + offsets
+        # Time to cross each whole cell, rightward and leftward; a cell that cannot be crossed within time counts
+        # as slow (time + 1), so that nothing passes it.
+        across_right = _travel_time(knots[:-1], knots[1:], v_left, slopes, (v_left > 0) & (v_right > 0))
+        across_left = _travel_time(knots[1:], knots[:-1], v_right, slopes, (v_left < 0) & (v_right < 0))
+        crossable_right = (v_left > 0) & (v_right > 0) & (across_right < time)
+        crossable_left = (v_left < 0) & (v_right < 0) & (across_left < time)
+        # A point leaves through the edge it moves toward when the velocity keeps its sign up to it, and never out
+        # of [0, 1] (with a zero boundary v_edge is 0 there; without, the end cells extend outward).
+        reaches = (v * v_edge > 0) & (edge_index > 0) & (edge_index < n_cells)
+        leave = _travel_time(x, edge, v, a, reaches)
+        leaves = reaches & (leave < time)
+        slow = time + 1.0
+        zero = x.new_zeros(n_warps, 1)
+        # (n_warps, n_cells + 1): time from knot 0 to each knot, rightward and leftward
+        prefix_right = torch.cat([zero, torch.where(crossable_right, across_right, slow).cumsum(1)], 1)
+        prefix_left = torch.cat([zero, torch.where(crossable_left, across_left, slow).cumsum(1)], 1)
+        # Rightward, knot k (c < k < n_cells) is reached at leave + P[k] - P[c + 1], before time where
+        # P[k] < time - leave + P[c + 1]; P grows with k, so a sorted search counts those knots. Leftward, knot k
+        # (0 < k <= c) is reached at leave + Q[c] - Q[k], before time where Q[k] > Q[c] + leave - time.
+        below = torch.searchsorted(prefix_right, time - leave + torch.gather(prefix_right, 1, first + 1))
+        passed_right = torch.clamp(below, max=n_cells) - first - 1
+        below = torch.searchsorted(prefix_left, torch.gather(prefix_left, 1, first) + leave - time, right=True)
+        passed_left = first + 1 - torch.clamp(below, min=1)
+        final = first + torch.where(leaves, torch.where(forward, passed_right, -passed_left), 0)
+        moved = final != first
+        # The time spent crossing the cells strictly between: no slow cell lies between, so the prefix sums serve.
+        prefixes = torch.cat([prefix_right, prefix_left], 1)
+        shift = torch.where(forward, 0, n_cells + 1)
+        high = torch.where(forward, final, first) + shift
+        low = torch.where(forward, first + 1, final + 1) + shift
+        crossed = torch.gather(prefixes, 1, high) - torch.gather(prefixes, 1, low)
+        left_over = time - leave - crossed
+        start = torch.where(moved, knots[final + ~forward], x)
+        rest = torch.where(moved, torch.clamp(left_over, min=0.0), time)
+        a_final, b_final = torch.gather(affine, 1, final[..., None].expand(-1, -1, 2)).unbind(-1)
+        end = start + rest * (a_final * start + b_final) * _expm1_ratio(rest * a_final)
+        # Clamp bounds per cell; the end cells are open outward (their fields extend beyond [0, 1]).
+        lower = torch.cat([knots.new_full((1,), -torch.inf), knots[1:-1]])[final]
+        upper = torch.cat([knots[1:-1], knots.new_full((1,), torch.inf)])[final]
+        inside = (end >= lower) & (end <= upper)
+        end = torch.clamp(end, lower, upper)
+        ctx.n_cells, ctx.time = n_cells, time
+        ctx.save_for_backward(
+            affine, x, first, final, forward, moved & (left_over >= 0), inside, edge, v, v_edge, start, rest, end,
+            crossable_right, crossable_left,
+        )
+        return end.to(dtype)
+
+    @staticmethod
+    @once_differentiable
+    def backward(ctx, grad: torch.Tensor):
+        (affine, x, first, final, forward, free, inside, edge, v, v_edge, start, rest, end, crossable_right,
+         crossable_left) = ctx.saved_tensors
+        n_cells, time = ctx.n_cells, ctx.time
+        g = torch.where(inside, grad.double(), 0.0)
+        slopes, offsets = affine[..., 0], affine[..., 1]
+        knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype, device=x.device)
+        # In the final cell, at the fixed entry point and time left.
+        a_final, b_final = torch.gather(affine, 1, final[..., None].expand(-1, -1, 2)).unbind(-1)
+        z = rest * a_final
+        d_slope = rest * torch.exp(z) * start + b_final * rest * rest * _expm1_ratio_derivative(z)
+        d_offset = rest * _expm1_ratio(z)
+        grad_affine = torch.zeros_like(affine)
+        grad_affine.scatter_add_(1, final[..., None].expand(-1, -1, 2), torch.stack([g * d_slope, g * d_offset], -1))
+        # Through the time left, for the points that moved: dpsi/dr = v(psi), dr = -dT of each cell passed.
+        weight = torch.where(free, g * (a_final * end + b_final), 0.0)
+        a, _ = torch.gather(affine, 1, first[..., None].expand(-1, -1, 2)).unbind(-1)
+        safe_v = torch.where(free, v, 1.0)
+        safe_edge = torch.where(free, v_edge, 1.0)
+        ia, ib = _travel_derivatives(x, edge - x, safe_v, safe_edge, a)
+        grad_affine.scatter_add_(1, first[..., None].expand(-1, -1, 2), torch.stack([weight * ia, weight * ib], -1))
+        cell_index = torch.arange(n_cells, device=x.device)
+        between = (
+            (cell_index > torch.minimum(first, final)[..., None]) & (cell_index < torch.maximum(first, final)[..., None])
+        ).double()
+        w_right = torch.einsum("wn,wnc->wc", torch.where(forward, weight, 0.0), between)
+        w_left = torch.einsum("wn,wnc->wc", torch.where(forward, 0.0, weight), between)
+        v_left = slopes * knots[:-1] + offsets
+        v_right = slopes * knots[1:] + offsets
+        h = 1.0 / n_cells
+        ia_r, ib_r = _travel_derivatives(
+            knots[:-1], h, torch.where(crossable_right, v_left, 1.0), torch.where(crossable_right, v_right, 1.0), slopes
+        )
+        ia_l, ib_l = _travel_derivatives(
+            knots[1:], -h, torch.where(crossable_left, v_right, 1.0), torch.where(crossable_left, v_left, 1.0), slopes
+        )
+        grad_affine += torch.stack([w_right * ia_r + w_left * ia_l, w_right * ib_r + w_left * ib_l], -1)
+        grad_points = None
+        if ctx.needs_input_grad[1]:
+            unmoved = g * torch.exp(time * a)
+            grad_points = torch.where(final == first, unmoved, weight / safe_v).to(grad.dtype)
+        return grad_affine.to(grad.dtype), grad_points, None, None
+
+
+def _travel_derivatives(
+    origin: torch.Tensor, gap: torch.Tensor | float, v: torch.Tensor, v_target: torch.Tensor, a: torch.Tensor
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """``(int y / v^2 dy, int dy / v^2)`` from ``origin`` to ``origin + gap`` in one cell of slope ``a``, where
+    ``v`` and ``v_target`` are the velocities at the two ends (nonzero, same sign)."""
+    ib = gap / (v * v_target)
+    u = torch.clamp(a * gap / v, min=-1.0 + 1e-12)
+    small = u.abs() < _SERIES_BELOW
+    safe = torch.where(small, 1.0, u)
+    ratio = torch.where(
+        small,
+        0.5 - u * (2.0 / 3.0 - u * (0.75 - 0.8 * u)),
+        (torch.log1p(safe) - safe / (1.0 + safe)) / (safe * safe),
+    )
+    return origin * ib + (gap / v) ** 2 * ratio, ib
+
+
+def _expm1_ratio_derivative(z: torch.Tensor) -> torch.Tensor:
+    """``d/dz (e^z - 1) / z = (e^z (z - 1) + 1) / z^2``, with its series near 0."""
+    small = z.abs() < _SERIES_BELOW
+    safe = torch.where(small, 1.0, z)
+    return torch.where(
+        small, 0.5 + z * (1.0 / 3.0 + z * (0.125 + z / 30.0)), (torch.exp(safe) * (safe - 1.0) + 1.0) / (safe * safe)
+    )
 
 
 def resample(signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
@@ -290,21 +374,21 @@ def _travel_time(
 ) -> torch.Tensor:
     """Time to flow from ``origin`` to ``target`` in one cell, ``log(v_target / v) / a = (h / v) log1p(u) / u`` with
     ``h = target - origin`` and ``u = a h / v``; where ``valid`` is False (it never gets there) the value is finite
-    and meaningless, with finite gradients."""
+    and meaningless."""
     safe_v = torch.where(valid, v, 1.0)
     gap = target - origin
     return gap / safe_v * _log1p_ratio(torch.where(valid, a * gap / safe_v, 0.0))
 
 
 def _expm1_ratio(z: torch.Tensor) -> torch.Tensor:
-    """``(e^z - 1) / z`` with its limit 1 at 0, finite with finite gradients everywhere."""
-    small = z.abs() < _SERIES_BELOW
-    safe = torch.where(small, 1.0, z)
-    return torch.where(small, 1.0 + z / 2.0 + z * z / 6.0, torch.expm1(safe) / safe)
+    """``(e^z - 1) / z`` with its limit 1 at 0 (``expm1`` keeps the ratio accurate for small ``z``)."""
+    zero = z == 0
+    safe = torch.where(zero, 1.0, z)
+    return torch.where(zero, 1.0, torch.expm1(safe) / safe)
 
 
 def _log1p_ratio(u: torch.Tensor) -> torch.Tensor:
-    """``log(1 + u) / u`` for ``u > -1`` with its limit 1 at 0, finite with finite gradients everywhere."""
-    small = u.abs() < _SERIES_BELOW
-    safe = torch.where(small, 1.0, torch.clamp(u, min=-1.0 + torch.finfo(u.dtype).eps))
-    return torch.where(small, 1.0 - u / 2.0 + u * u / 3.0, torch.log1p(safe) / safe)
+    """``log(1 + u) / u`` for ``u > -1`` with its limit 1 at 0 (``log1p`` keeps it accurate for small ``u``)."""
+    zero = u == 0
+    safe = torch.where(zero, 1.0, torch.clamp(u, min=-1.0 + torch.finfo(u.dtype).eps))
+    return torch.where(zero, 1.0, torch.log1p(safe) / safe)
