@@ -141,34 +141,39 @@ def train_dtan(
         # Deterministic kernels, and one thread: the tensors are small, so threads only add overhead and contention.
         torch.use_deterministic_algorithms(True)
         torch.set_num_threads(1)
+    # On the CPU the native convolutions beat oneDNN's on tensors this small (fixed per-call costs dominate).
+    convolutions = torch.backends.mkldnn.flags(
+        enabled=target.type != "cpu", deterministic=None, allow_tf32=None, fp32_precision=None
+    )
     try:
-        with torch.random.fork_rng(devices=[]):
-            torch.manual_seed(seed)
-            net = DTANNet(signals.shape[2], n_samples, n_cells, zero_boundary, n_recurrences)
-        net = net.to(target)
-        precision = net.cpa.prior_precision(length_scale, prior_variance)
-        scale = signals.std(axis=(0, 1))
-        standard = (signals - signals.mean(axis=(0, 1))) / np.where(scale > 0, scale, 1.0)
-        inputs = torch.as_tensor(standard.transpose(0, 2, 1), dtype=torch.float32, device=target).contiguous()
-        optimizer = torch.optim.Adam(net.parameters(), lr=lr, fused=True)
-        history = np.empty(epochs)
-        for epoch in tqdm(range(epochs), desc="dtan", disable=not progress, leave=False):
-            optimizer.zero_grad(set_to_none=True)
-            aligned, _, thetas = net(inputs)
-            if loss == "variance":
-                data = aligned.var(dim=0, unbiased=False).mean()
-            else:
-                data = torch.mean((aligned - inputs) ** 2)
-            prior = torch.einsum("nri,ij,nrj->n", thetas, precision, thetas).mean()
-            total = data + prior
-            total.backward()
-            optimizer.step()
-            history[epoch] = float(total.detach())
-        with torch.no_grad():
-            _, positions, thetas = net(inputs)
-            positions64 = positions.double()
-            original = torch.as_tensor(signals.transpose(0, 2, 1), dtype=torch.float64, device=target)
-            warped = resample(original, positions64)
+        with convolutions:
+            with torch.random.fork_rng(devices=[]):
+                torch.manual_seed(seed)
+                net = DTANNet(signals.shape[2], n_samples, n_cells, zero_boundary, n_recurrences)
+            net = net.to(target)
+            precision = net.cpa.prior_precision(length_scale, prior_variance)
+            scale = signals.std(axis=(0, 1))
+            standard = (signals - signals.mean(axis=(0, 1))) / np.where(scale > 0, scale, 1.0)
+            inputs = torch.as_tensor(standard.transpose(0, 2, 1), dtype=torch.float32, device=target).contiguous()
+            optimizer = torch.optim.Adam(net.parameters(), lr=lr, fused=True)
+            history = np.empty(epochs)
+            for epoch in tqdm(range(epochs), desc="dtan", disable=not progress, leave=False):
+                optimizer.zero_grad(set_to_none=True)
+                aligned, _, thetas = net(inputs)
+                if loss == "variance":
+                    data = aligned.var(dim=0, unbiased=False).mean()
+                else:
+                    data = torch.mean((aligned - inputs) ** 2)
+                prior = torch.einsum("nri,ij,nrj->n", thetas, precision, thetas).mean()
+                total = data + prior
+                total.backward()
+                optimizer.step()
+                history[epoch] = float(total.detach())
+            with torch.no_grad():
+                _, positions, thetas = net(inputs)
+                positions64 = positions.double()
+                original = torch.as_tensor(signals.transpose(0, 2, 1), dtype=torch.float64, device=target)
+                warped = resample(original, positions64)
     finally:
         torch.use_deterministic_algorithms(deterministic)
         torch.set_num_threads(threads)
