@@ -9,10 +9,11 @@ form,
 
     psi(x, t) = e^{t a} x + (b / a) (e^{t a} - 1) = x + t v(x) (e^{t a} - 1) / (t a),
 
-and a point leaves its cell through the edge ``x_e`` it moves toward after ``t_hit = log(v(x_e) / v(x)) / a``; the
-integration steps cell by cell until the time is spent. Every step is vectorized over a batch of warps and all grid
-points, and every division and logarithm is written with ``expm1`` / ``log1p`` forms and safe denominators so that
-neither the values nor the gradients turn NaN when ``a`` or ``v`` vanish.
+and a point leaves its cell through the edge ``x_e`` it moves toward after ``t_hit = log(v(x_e) / v(x)) / a``.
+Prefix sums of the times to cross whole cells give, for all points at once, the cell each one ends in (a sorted
+search, no loop over cells); the flow is then closed form in that cell for the time left. The integration is an
+autograd Function with analytic gradients, computed in float64, with ``expm1`` / ``log1p`` forms, series near 0 and
+safe denominators so that neither values nor gradients turn NaN when ``a`` or ``v`` vanish.
 
 References
 ----------
