@@ -10,7 +10,7 @@ defaults:
   - metrics: alignment
   - pipeline: null
   - experiment: null
-  - override hydra/launcher: joblib
+  - override hydra/launcher: local
 
 # set by the experiment presets; a column of every metrics row, read by lfd-report
 experiment_id: null
@@ -30,8 +30,6 @@ hydra:
   callbacks:
     refuse_existing_output:
       _target_: lfd.cli.RefuseExistingOutput
-  launcher:
-    n_jobs: 2
   run:
     dir: outputs/${now:%Y-%m-%d}/${now:%H-%M-%S-%f}
   sweep:
