@@ -125,3 +125,22 @@ def test_cli_refuses_a_run_folder_that_holds_a_run(tmp_path):
     done = _lfd("align=euclidean", f"hydra.run.dir={run}", cwd=tmp_path)
     assert done.returncode != 0 and "never overwritten" in done.stderr
     assert (run / ".hydra" / "config.yaml").read_text() == "previous: run\n"
+
+
+def test_run_times_measure_every_method_side_by_side_on_the_chosen_coordinates():
+    from lfd.datasets import make_comanipulation
+    from lfd.pipeline import RunTimes
+
+    demos = make_comanipulation(n_demos=3, seed=0, n_samples=300)
+    row = RunTimes(deltas=[0.01], min_seconds=0.0, dims=[0])(None, demos)
+    assert row["signal_dims"] == 1.0 and row["samples_mean"] == pytest.approx(np.mean(demos.lengths))
+    assert row["ratio_dtw"] == 1.0
+    for name in ("dtw", "cdtw", "fastdtw", "ss_0.01"):
+        assert row[f"seconds_{name}"] > 0.0 and np.isfinite(row[f"ratio_{name}"])
+    # on one coordinate FastDTW's own |a - b| is the Euclidean distance: same cost as with scipy's euclidean
+    from fastdtw import fastdtw
+    from scipy.spatial.distance import euclidean
+
+    a, b = demos[0].x[:, :1], demos[1].x[:, :1]
+    fast = RunTimes(dims=[0]).methods()["fastdtw"]
+    assert fast(None, a, b)[0] == pytest.approx(fastdtw(a, b, radius=1, dist=euclidean)[0], rel=1e-12)

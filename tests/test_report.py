@@ -37,6 +37,17 @@ def test_t2_cells_find_the_cell_where_time_wins():
     assert len(cells) == 24
 
 
+def test_t2_compares_only_shapes_that_ran_in_both_domains():
+    rows = _t2_rows(None)
+    # shape B of DTAN failed on arc length; its time row (much worse l2 than A's) must not count
+    failed = (rows["method"] == "dtan") & (rows["group"] == "B") & (rows["domain"] == "arc_length")
+    rows.loc[failed, "error"] = "DemoError: too short"
+    rows.loc[(rows["method"] == "dtan") & (rows["group"] == "B") & (rows["domain"] == "time"), "l2"] = 100.0
+    cell = next(c for c in t2_cells(rows) if (c["method"], c["metric"]) == ("dtan", "l2"))
+    assert cell["groups"] == 1 and cell["arc_better"]
+    assert cell["time"] == pytest.approx(1.1) and cell["arc_length"] == pytest.approx(1.0)
+
+
 def test_report_says_which_t2_cells_do_not_hold(tmp_path):
     _t2_rows(("softdtw", "l2")).to_csv(tmp_path / "metrics.csv", index=False)
     text = write_report(tmp_path).read_text()

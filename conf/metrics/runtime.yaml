@@ -5,4 +5,4 @@ runtime:
   band: 0.1
   fastdtw_radius: 1
   min_seconds: 0.05
-  dims: null
+  dims: [0]          # the paper's Sec. IV-A times 1-D signals (here the x coordinate); null: the whole path

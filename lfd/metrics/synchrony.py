@@ -7,6 +7,10 @@ series of different lengths are first resampled to the longer length by linear i
 index. A dimension in which either signal is constant (AutoLab's z) has no phase or spectrum and is left out of the
 three synchrony averages. ``l2`` is the cumulative error ``sum_t ||a_t - b_t||`` over all dimensions at once.
 
+rho is multiSyncPy's function on each pair; symbolic entropy and snCSD are multiSyncPy's definitions computed for all
+(demo, dimension) pairs at once (its functions loop in Python over the time steps: 0.5 s per LASA group at 1000
+points); the tests hold them equal to direct multiSyncPy calls.
+
 References
 ----------
 Hudson, D., Wiltshire, T. J., & Atzmueller, M. (2023). multiSyncPy: A Python package for assessing multivariate
@@ -17,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 from multiSyncPy import synchrony_metrics
-from scipy.signal import hilbert
+from scipy.signal import csd, hilbert
 
 __all__ = ["entropy", "equal_length", "l2", "rho", "sncsd", "stretch", "synchrony"]
 
@@ -64,14 +68,75 @@ def equal_length(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return stretch(a, n), stretch(b, n)
 
 
-def _per_dimension(a: np.ndarray, b: np.ndarray, metric) -> float:  # noqa: ANN001 - a function of (2, n) data
-    a, b = equal_length(a, b)
-    values = [
-        metric(np.stack([a[:, dim], b[:, dim]]))
-        for dim in range(a.shape[1])
-        if np.ptp(a[:, dim]) > 0.0 and np.ptp(b[:, dim]) > 0.0
-    ]
-    return float(np.mean(values)) if values else float("nan")
+def _pairs(series: np.ndarray, barycenter: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every (demo, dimension) pair as two signals of equal length, and which pairs vary.
+
+    Parameters
+    ----------
+    series : array, shape (n_demos, n_a, n_dims)
+    barycenter : array, shape (n_b, n_dims)
+
+    Returns
+    -------
+    x, y : arrays, shape (n_demos, n_dims, n)
+        Demo and barycenter signals, both at ``n = max(n_a, n_b)`` (:func:`equal_length`).
+    varies : array of bool, shape (n_demos, n_dims)
+        Neither signal is constant (a constant one has no phase or spectrum).
+    """
+    pairs = [equal_length(demo, barycenter) for demo in series]
+    x = np.stack([a.T for a, _ in pairs])
+    y = np.stack([b.T for _, b in pairs])
+    return x, y, (np.ptp(x, axis=2) > 0.0) & (np.ptp(y, axis=2) > 0.0)
+
+
+def _rho(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """multiSyncPy's group rho of each pair (2, n), phases from the analytic signal; shape (n_demos, n_dims)."""
+    phases = np.angle(hilbert(np.stack([x, y], axis=2), axis=-1))  # (D, d, 2, n)
+    return np.array([[synchrony_metrics.rho(pair)[1] for pair in demo] for demo in phases])
+
+
+def _entropy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``multiSyncPy.synchrony_metrics.symbolic_entropy`` of each pair, batched; shape (n_demos, n_dims).
+
+    As there: each signal mapped to its terciles (0 below the first, 1 below the second, else 2), the pair's
+    symbols form one of 9 patterns per time step, and the value is the Shannon entropy (nats) of the patterns.
+    """
+
+    def terciles(signal: np.ndarray) -> np.ndarray:
+        low, high = np.quantile(signal, [1 / 3, 2 / 3], axis=-1)
+        return np.where(signal < low[..., None], 0, np.where(signal < high[..., None], 1, 2))
+
+    patterns = 3 * terciles(x) + terciles(y)  # (D, d, n), in 0..8
+    counts = (patterns[..., None] == np.arange(9)).sum(axis=2)  # (D, d, 9)
+    p = counts / patterns.shape[-1]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = np.where(counts > 0, p * np.log(p), 0.0)
+    return -terms.sum(axis=-1)
+
+
+def _sncsd(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """``multiSyncPy.synchrony_metrics.sum_normalized_csd`` of each pair, batched; shape (n_demos, n_dims).
+
+    As there: ``sum |P_xy|^2 / sum P_xx P_yy`` with ``scipy.signal.csd``, ``nperseg = n // 4`` below 1024 samples
+    (scipy's default above).
+    """
+    n = x.shape[-1]
+    nperseg = n // 4 if n // 256 < 4 else None
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p_xy = csd(x, y, nperseg=nperseg, axis=-1)[1]
+        p_xx, p_yy = csd(x, x, nperseg=nperseg, axis=-1)[1], csd(y, y, nperseg=nperseg, axis=-1)[1]
+        return np.real((np.abs(p_xy) ** 2).sum(axis=-1) / (p_xx * p_yy).sum(axis=-1))
+
+
+def _per_demo(values: np.ndarray, varies: np.ndarray) -> np.ndarray:
+    """Mean over the dimensions that vary, per demo (NaN where none does); shape (n_demos,)."""
+    with np.errstate(invalid="ignore"):
+        return np.where(varies, values, 0.0).sum(axis=1) / varies.sum(axis=1)
+
+
+def _pairwise(a: np.ndarray, b: np.ndarray, kernel) -> float:  # noqa: ANN001 - one of the kernels above
+    x, y, varies = _pairs(np.asarray(a, dtype=np.float64)[None], b)
+    return float(_per_demo(kernel(x, y), varies)[0])
 
 
 def rho(a: np.ndarray, b: np.ndarray) -> float:
@@ -84,7 +149,7 @@ def rho(a: np.ndarray, b: np.ndarray) -> float:
     ----------
     a, b : array, shape (n_points, n_dims)
     """
-    return _per_dimension(a, b, lambda data: synchrony_metrics.rho(np.angle(hilbert(data, axis=1)))[1])
+    return _pairwise(a, b, _rho)
 
 
 def entropy(a: np.ndarray, b: np.ndarray) -> float:
@@ -96,7 +161,7 @@ def entropy(a: np.ndarray, b: np.ndarray) -> float:
     ----------
     a, b : array, shape (n_points, n_dims)
     """
-    return _per_dimension(a, b, synchrony_metrics.symbolic_entropy)
+    return _pairwise(a, b, _entropy)
 
 
 def sncsd(a: np.ndarray, b: np.ndarray) -> float:
@@ -106,7 +171,7 @@ def sncsd(a: np.ndarray, b: np.ndarray) -> float:
     ----------
     a, b : array, shape (n_points, n_dims)
     """
-    return _per_dimension(a, b, lambda data: float(np.real(synchrony_metrics.sum_normalized_csd(data))))
+    return _pairwise(a, b, _sncsd)
 
 
 def l2(a: np.ndarray, b: np.ndarray) -> float:
@@ -121,11 +186,12 @@ def l2(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def synchrony(aligned: np.ndarray, barycenter: np.ndarray) -> dict[str, float]:
-    """rho, entropy, snCSD and l2 of every aligned demo against the barycenter, averaged over demos.
+    """rho, entropy, snCSD and l2 of every demo against the barycenter, averaged over demos (one batched pass).
 
     Parameters
     ----------
     aligned : array, shape (n_demos, n_points, n_dims)
+        The series compared with the barycenter (see :func:`lfd.metrics.alignment_metrics`).
     barycenter : array, shape (n_points, n_dims)
 
     Returns
@@ -134,8 +200,10 @@ def synchrony(aligned: np.ndarray, barycenter: np.ndarray) -> dict[str, float]:
         ``{"rho", "entropy", "sncsd", "l2"}``, each the mean over demos (NaN-free demos and dimensions only for the
         first three).
     """
+    x, y, varies = _pairs(np.asarray(aligned, dtype=np.float64), barycenter)
     out = {}
-    for key, metric in (("rho", rho), ("entropy", entropy), ("sncsd", sncsd), ("l2", l2)):
-        values = np.array([metric(demo, barycenter) for demo in aligned])
+    for key, kernel in (("rho", _rho), ("entropy", _entropy), ("sncsd", _sncsd)):
+        values = _per_demo(kernel(x, y), varies)
         out[key] = float(np.nanmean(values)) if np.isfinite(values).any() else float("nan")
+    out["l2"] = float(np.mean(np.linalg.norm(x - y, axis=1).sum(axis=1)))
     return out

@@ -1,6 +1,6 @@
 """Metrics stages: what a run records about each group, one flat dict per group (a row of ``metrics.csv``).
 
-A metrics stage is a callable ``stage(alignment, demos) -> dict[str, float]``; ``demos`` is the set the aligner saw
+A metrics stage is a callable ``stage(alignment, demos) -> dict``; ``demos`` is the set the aligner saw
 (after resampling) and ``alignment`` its :class:`~lfd.align.Alignment`, or None in a run without an align stage.
 
 References
@@ -43,7 +43,7 @@ class AlignmentMetrics:
         self.against = str(against)
         self.n_points = None if n_points is None else int(n_points)
 
-    def __call__(self, alignment, demos: DemoSet) -> dict[str, float]:
+    def __call__(self, alignment, demos: DemoSet) -> dict[str, float | str]:
         from lfd.metrics import alignment_metrics
 
         if alignment is None:
@@ -51,7 +51,9 @@ class AlignmentMetrics:
         values = alignment_metrics(alignment, demos, truth=demos.truth, against=self.against, n_points=self.n_points)
         if self.names is not None:
             values = {key: values[key] for key in self.names if key in values}
-        return {key: float(value) for key, value in values.items()}
+        # how the synchrony columns were computed, for the report
+        return {**{key: float(value) for key, value in values.items()}, "synchrony_against": self.against,
+                "synchrony_points": float("nan") if self.n_points is None else float(self.n_points)}
 
 
 def _seconds(function: Callable[[], object], min_total: float) -> float:
@@ -83,7 +85,8 @@ class RunTimes:
     min_seconds : float
         Each timing repeats its call until this long has passed, and reports the mean.
     dims : list of int, optional
-        Coordinates to use (the paper's analysis is on 1-D signals); all when omitted.
+        Coordinates to use, the same for every method (the paper's Sec. IV-A analyses 1-D signals: ``[0]``); all
+        when omitted.
     """
 
     name = "runtime"
@@ -114,10 +117,15 @@ class RunTimes:
             radius = max(1, int(round(self.band * max(len(x_a), len(x_b)))))
             return dtw(x_a, x_b, global_constraint="sakoe_chiba", sakoe_chiba_radius=radius, be="numpy")
 
+        def fast(t_a, x_a, x_b):
+            if x_a.shape[1] == 1:  # 1-D: fastdtw's own |a - b| is the Euclidean distance, 7x faster than scipy's
+                return fastdtw(x_a[:, 0], x_b[:, 0], radius=self.fastdtw_radius)
+            return fastdtw(x_a, x_b, radius=self.fastdtw_radius, dist=euclidean)
+
         methods = {
             "dtw": lambda t_a, x_a, x_b: dtw(x_a, x_b, be="numpy"),  # be: else tslearn prints the arrays
             "cdtw": cdtw,
-            "fastdtw": lambda t_a, x_a, x_b: fastdtw(x_a, x_b, radius=self.fastdtw_radius, dist=euclidean),
+            "fastdtw": fast,
         }
         for delta in self.deltas:
             methods[f"ss_{delta:g}"] = lambda t_a, x_a, x_b, delta=delta: spatial_sampling(t_a, x_a, delta)
@@ -146,4 +154,5 @@ class RunTimes:
             row[f"seconds_{name}_std"] = float(values.std())
             row[f"ratio_{name}"] = float((values / base).mean())  # per trajectory, relative to full DTW
         row["samples_mean"] = float(np.mean([len(x) for x in xs]))
+        row["signal_dims"] = float(len(dims))
         return row

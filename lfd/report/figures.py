@@ -35,6 +35,12 @@ def _split(values: np.ndarray, offsets: np.ndarray) -> list[np.ndarray]:
     return [values[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
 
 
+def _thin(curve: np.ndarray, max_points: int = 300) -> np.ndarray:
+    """At most about ``max_points`` of a drawn curve's samples, its last one kept (10k-sample recordings draw slowly)."""
+    step = max(1, len(curve) // max_points)
+    return curve if step == 1 else np.concatenate([curve[::step], curve[-1:]])
+
+
 def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: str | None = None, max_groups: int = 30):
     """Each group's recordings (grey) with its barycenter (red) and the true path where known (dashed), in x-y.
 
@@ -57,6 +63,7 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
     for axis, name in zip(axes.ravel(), names, strict=False):
         arrays = groups[name]
         for demo in _split(np.asarray(arrays["raw_x"]), np.asarray(arrays["raw_offsets"])):
+            demo = _thin(demo)
             axis.plot(demo[:, 0], demo[:, 1], color="0.6", linewidth=0.7)
         if "truth" in arrays:
             truth = np.asarray(arrays["truth"])
@@ -66,7 +73,8 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
             axis.plot(barycenter[:, 0], barycenter[:, 1], color="tab:red", linewidth=1.5, label="barycenter")
         axis.set_title(str(name), fontsize=8)
         axis.set_aspect("equal", adjustable="datalim")
-        axis.tick_params(labelsize=6)
+        axis.set_xticks([])  # shapes, not values; tick labels of 30 panels cost seconds of text layout
+        axis.set_yticks([])
     if title:
         figure.suptitle(title)
     figure.tight_layout()

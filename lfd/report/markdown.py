@@ -25,6 +25,7 @@ from lfd.report.tables import (
     read_runs,
     summary,
     t2_cells,
+    t2_pairs,
 )
 
 __all__ = ["write_report"]
@@ -90,27 +91,38 @@ def _t1(part, saver, root) -> str:
     samples = mean_std(part["samples_mean"], 0) if "samples_mean" in part else "-"
     return (
         "Run time per trajectory, measured side by side in one process (each demo warped against the next one by "
-        f"the DTW variants; mean samples per recording: {samples}). Absolute times belong to the machine; the "
-        "ratios to full DTW are what compares.\n\n"
+        f"the DTW variants; mean samples per recording: {samples}; signals of {_setting(part, 'signal_dims')} "
+        "dimension(s), every method on the same ones). Absolute times belong to the machine; the ratios to full DTW "
+        "are what compares. FastDTW is the `fastdtw` package's pure-Python path (its C extension needs Cython at "
+        "install time), so it is slower here than the authors' compiled one.\n\n"
         + markdown_table(["method", "seconds (this machine)", "ratio to DTW", "paper [s]", "paper ratio"], rows)
         + "\n"
     )
+
+
+def _setting(part, column: str, default: str = "?") -> str:
+    """The distinct values of a config column in these rows, as text (``default`` when the column is absent)."""
+    if column not in part:
+        return default
+    values = [str(int(v)) if isinstance(v, float) and v.is_integer() else str(v) for v in part[column].dropna().unique()]
+    return ", ".join(values) if values else default
 
 
 def _t2(part, saver, root) -> str:
     cells = t2_cells(part)
     header = ["metric", "domain", *[METHOD_NAMES[m] for m in T2_METHODS]]
     rows = []
-    ok = part[part["error"] == ""]
     for metric in SYNCHRONY:
         for domain in ("time", "arc_length"):
             line = [METRIC_NAMES[metric], "t" if domain == "time" else "s"]
             for method in T2_METHODS:
-                values = ok.loc[(ok["method"] == method) & (ok["domain"] == domain), metric] if metric in ok else []
+                pairs = t2_pairs(part, method)
+                values = pairs.loc[pairs["domain"] == domain, metric] if metric in pairs else []
                 paper = next(c for c in cells if c["method"] == method and c["metric"] == metric)
                 quoted = paper["paper_time"] if domain == "time" else paper["paper_arc_length"]
                 line.append(f"{mean_std(values)} (paper {quoted[0]} ± {quoted[1]})")
             rows.append(line)
+    rows.append(["shapes", "", *[str(next(c for c in cells if c["method"] == m)["groups"]) for m in T2_METHODS]])
     losing = [c for c in cells if not c["arc_better"]]
     if not losing:
         verdict = "**Arc length is better than time in all 24 method x metric cells** (means over the shapes)."
@@ -122,11 +134,16 @@ def _t2(part, saver, root) -> str:
             + "; ".join(f"{METHOD_NAMES[c['method']]}/{METRIC_NAMES[c['metric']]} {c['time']:.4g} vs {c['arc_length']:.4g}" for c in losing)
             + ")."
         )
+    dtan = part[part["method"] == "dtan"]
+    against = _setting(part, "synchrony_against", "demos")
+    compared = ("each demonstration on its own normalized parameter (time, or arc length after SS)"
+                if against == "demos" else "each method's aligned copies of the demonstrations")
     text = [
-        "Synchrony of each method's aligned demos with its barycenter, mean ± std over the LASA shapes; "
-        "t = uniform normalized time, s = spatial sampling (delta = 0.02 in the unit box). Better: higher rho and "
-        "snCSD, lower H and l2. l2 sums over the points, so its scale depends on the number of points "
-        "(the paper's resampling is not published).\n",
+        f"Synchrony of {compared} with the method's barycenter, both resampled to "
+        f"{_setting(part, 'synchrony_points')} points; mean ± std over the LASA shapes that succeeded in both domains "
+        "(row 'shapes'); t = uniform normalized time, s = spatial sampling (delta = 0.02 in the unit box). Better: "
+        "higher rho and snCSD, lower H and l2 (a sum over the points). DTAN: loss "
+        f"{_setting(dtan, 'align.loss')}, {_setting(dtan, 'align.epochs')} epochs.\n",
         markdown_table(header, rows),
         "",
         verdict,

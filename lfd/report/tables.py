@@ -23,6 +23,7 @@ __all__ = [
     "read_runs",
     "summary",
     "t2_cells",
+    "t2_pairs",
 ]
 
 METRIC_NAMES = {
@@ -146,22 +147,34 @@ def summary(table, by: Sequence[str], metrics: Sequence[str], digits: int = 3) -
     return markdown_table([*by, "groups", *[METRIC_NAMES.get(metric, metric) for metric in metrics]], rows)
 
 
+def t2_pairs(table, method: str):
+    """The successful rows of ``method`` whose group succeeded in both domains (time and arc length).
+
+    Table II compares the domains shape by shape, so a shape that failed in one domain is left out of both means.
+    """
+    ok = table[(table["error"] == "") & (table["method"] == method)]
+    both = set(ok.loc[ok["domain"] == "time", "group"]) & set(ok.loc[ok["domain"] == "arc_length", "group"])
+    return ok[ok["group"].isin(both)]
+
+
 def t2_cells(table) -> list[dict]:
     """Every method x metric cell of Table II: this run's time and arc-length means, the paper's, and who wins.
+
+    Means are over the groups (shapes) that succeeded in both domains (:func:`t2_pairs`).
 
     Returns
     -------
     list of dict
-        Keys ``method``, ``metric``, ``time``, ``arc_length`` (mean over groups, NaN if missing), ``arc_better``
-        (bool, in the metric's better direction), ``paper_time``, ``paper_arc_length``.
+        Keys ``method``, ``metric``, ``time``, ``arc_length`` (mean over groups, NaN if missing), ``groups`` (how
+        many shapes), ``arc_better`` (bool, in the metric's better direction), ``paper_time``, ``paper_arc_length``.
     """
-    ok = table[table["error"] == ""]
     cells = []
     for metric, per_method in PAPER_T2.items():
         for method, (paper_time, paper_arc) in per_method.items():
+            pairs = t2_pairs(table, method)
             means = {}
             for domain in ("time", "arc_length"):
-                values = ok.loc[(ok["method"] == method) & (ok["domain"] == domain), metric] if metric in ok else []
+                values = pairs.loc[pairs["domain"] == domain, metric] if metric in pairs else []
                 means[domain] = float(np.nanmean(values)) if len(values) else float("nan")
             difference = (means["arc_length"] - means["time"]) * T2_BETTER[metric]
             cells.append(
@@ -170,6 +183,7 @@ def t2_cells(table) -> list[dict]:
                     "metric": metric,
                     "time": means["time"],
                     "arc_length": means["arc_length"],
+                    "groups": int(pairs["group"].nunique()),
                     "arc_better": bool(np.isfinite(difference) and difference > 0),
                     "paper_time": paper_time,
                     "paper_arc_length": paper_arc,
