@@ -146,3 +146,13 @@ def test_alignment_metrics_refuses_a_foreign_set(wave_set):
     alignment = Alignment(barycenter=np.zeros((5, 2)), aligned=np.zeros((2, 5, 2)), method="test")
     with pytest.raises(DemoError, match="2 aligned demos but set 'wave' has 4"):
         alignment_metrics(alignment, wave_set)
+
+
+@pytest.mark.parametrize(("n_a", "n_b", "n_dims"), [(1, 4, 1), (37, 90, 2), (120, 80, 3)])
+def test_dtw_score_equals_tslearn_squared(n_a, n_b, n_dims):
+    from tslearn.metrics import dtw
+
+    rng = np.random.default_rng(n_a)
+    a, b = rng.standard_normal((n_a, n_dims)), rng.standard_normal((n_b, n_dims))
+    assert dtw_score(a, b) == pytest.approx(dtw(a, b) ** 2, rel=1e-12)
+    assert dtw_score(a, a) == 0.0

@@ -7,6 +7,7 @@ Müller, M. (2007). Dynamic Time Warping. In *Information Retrieval for Music an
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 from scipy.spatial.distance import directed_hausdorff
 
@@ -54,11 +55,30 @@ def dtw_score(a: np.ndarray, b: np.ndarray) -> float:
     Returns
     -------
     float
-        ``tslearn.metrics.dtw(a, b) ** 2``.
+        ``tslearn.metrics.dtw(a, b) ** 2`` (tested equal): the same recursion, compiled once and cached on disk (a
+        fresh process saves tslearn's ~8 s of compilation) and in O(n_b) memory (tslearn fills the whole
+        (n_a, n_b) matrix: 0.8 GB for two 10k-sample recordings).
     """
-    from tslearn.metrics import dtw
-
     a, b = _points(a, "dtw_score: a"), _points(b, "dtw_score: b")
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"dtw_score: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
-    return float(dtw(a, b, be="numpy") ** 2)  # be: else tslearn prints both arrays to pick a backend
+    return float(_dtw_score(a, b))
+
+
+@numba.njit(cache=True, nogil=True)
+def _dtw_score(a, b):  # pragma: no cover - compiled
+    """Accumulated squared cost of the optimal path, row by row over ``a`` with two rows of length n_b + 1."""
+    n_b, n_dims = b.shape[0], b.shape[1]
+    previous = np.full(n_b + 1, np.inf)
+    previous[0] = 0.0
+    current = np.empty(n_b + 1)
+    for i in range(a.shape[0]):
+        current[0] = np.inf
+        for j in range(n_b):
+            cost = 0.0
+            for k in range(n_dims):
+                diff = a[i, k] - b[j, k]
+                cost += diff * diff
+            current[j + 1] = cost + min(previous[j + 1], current[j], previous[j])
+        previous, current = current, previous
+    return previous[n_b]
