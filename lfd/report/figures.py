@@ -48,7 +48,8 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
     ----------
     groups : mapping of group name -> arrays
         ``raw_x`` (sum N_i, d) and ``raw_offsets`` (D + 1,) the concatenated recordings; optional ``barycenter``
-        (M, d) and ``truth`` (P, d). The files ``groups/<group>.npz`` of a run hold exactly these.
+        (M, d) and ``truth`` (P, d). The files ``groups/<group>.npz`` of a run hold exactly these. Optional
+        ``barycenters``, a mapping label -> (M, d), draws several methods' barycenters in colour, with a legend.
     title : str, optional
     max_groups : int
         Draw at most this many groups.
@@ -71,10 +72,15 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
         if "barycenter" in arrays:
             barycenter = np.asarray(arrays["barycenter"])
             axis.plot(barycenter[:, 0], barycenter[:, 1], color="tab:red", linewidth=1.5, label="barycenter")
+        for index, (label, barycenter) in enumerate(dict(arrays.get("barycenters", {})).items()):
+            barycenter = np.asarray(barycenter)
+            axis.plot(barycenter[:, 0], barycenter[:, 1], color=f"C{index}", linewidth=1.0, label=label)
         axis.set_title(str(name), fontsize=8)
         axis.set_aspect("equal", adjustable="datalim")
         axis.set_xticks([])  # shapes, not values; tick labels of 30 panels cost seconds of text layout
         axis.set_yticks([])
+    if names and "barycenters" in groups[names[0]]:
+        axes.ravel()[0].legend(fontsize=5, loc="best")
     if title:
         figure.suptitle(title)
     figure.tight_layout()

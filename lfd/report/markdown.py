@@ -48,7 +48,7 @@ class _Figures:
         import matplotlib.pyplot as plt
 
         name = re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
-        figure.savefig(self.folder / f"{name}.png", dpi=100)
+        figure.savefig(self.folder / f"{name}.png", dpi=80)
         plt.close(figure)
         return f"![{caption}](figures/{name}.png)\n\n*{caption}*\n"
 
@@ -58,16 +58,21 @@ def _labels(part, preferred: list[str]) -> list[str]:
     return [label for label in preferred if label in present] + [label for label in present if label not in preferred]
 
 
+def _group_arrays(root: Path, rows) -> dict[str, dict]:
+    """The saved arrays (``groups/<group>.npz``) of each row's group, by group name."""
+    groups = {}
+    for _, row in rows.iterrows():
+        file = root / row["run"] / "groups" / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', str(row['group']))}.npz"
+        if file.exists():
+            with np.load(file) as arrays:
+                groups[str(row["group"])] = dict(arrays)
+    return groups
+
+
 def _overlays(root: Path, part, saver: _Figures, experiment: str) -> str:
     text = []
     for (run, label), rows in part.groupby(["run", "label"], sort=False):
-        folder = root / run / "groups"
-        groups = {}
-        for group in rows["group"]:
-            file = folder / f"{re.sub(r'[^A-Za-z0-9_.-]', '_', str(group))}.npz"
-            if file.exists():
-                with np.load(file) as arrays:
-                    groups[str(group)] = dict(arrays)
+        groups = _group_arrays(root, rows)
         if groups:
             figure = figures.barycenter_overlays(groups, title=f"{experiment}: {label}")
             text.append(saver.save(figure, f"{experiment}_{label}_barycenters", f"{label}: recordings (grey), barycenter (red)"))
@@ -130,8 +135,13 @@ def _t2(part, saver, root) -> str:
         names = ", ".join(f"{METHOD_NAMES[c['method']]}/{METRIC_NAMES[c['metric']]}" for c in losing)
         verdict = (
             f"**Arc length is better than time in {24 - len(losing)} of 24 cells**; not in: {names} "
-            "(time mean vs arc-length mean: "
-            + "; ".join(f"{METHOD_NAMES[c['method']]}/{METRIC_NAMES[c['metric']]} {c['time']:.4g} vs {c['arc_length']:.4g}" for c in losing)
+            "(time mean vs arc-length mean, and shape by shape: "
+            + "; ".join(
+                f"{METHOD_NAMES[c['method']]}/{METRIC_NAMES[c['metric']]} {c['time']:.4g} vs {c['arc_length']:.4g}, "
+                f"arc length better on {c['groups_better']} of {c['groups']} shapes"
+                + (f", worst {c['worst'][0]} ({c['worst'][1]:+.3g})" if c["worst"] else "")
+                for c in losing
+            )
             + ")."
         )
     dtan = part[part["method"] == "dtan"]
@@ -153,8 +163,27 @@ def _t2(part, saver, root) -> str:
             "t2_boxes",
             "Fig. 5: time (blue) vs arc length (green), per method",
         ),
-        _overlays(root, part, saver, "t2"),
+        _t2_overlays(root, part, saver),
     ]
+    return "\n".join(text)
+
+
+def _t2_overlays(root: Path, part, saver: _Figures) -> str:
+    """One figure per domain: every shape's recordings with the six methods' barycenters in colour."""
+    text = []
+    ok = part[part["error"] == ""]
+    for domain, name in (("time", "time"), ("arc_length", "arc length")):
+        shapes: dict[str, dict] = {}
+        for method in T2_METHODS:
+            rows = ok[(ok["method"] == method) & (ok["domain"] == domain)]
+            for group, arrays in _group_arrays(root, rows).items():
+                entry = shapes.setdefault(group, {"raw_x": arrays["raw_x"], "raw_offsets": arrays["raw_offsets"],
+                                                  "barycenters": {}})
+                entry["barycenters"][METHOD_NAMES[method]] = arrays["barycenter"]
+        if shapes:
+            figure = figures.barycenter_overlays(shapes, title=f"t2: barycenters, {name}")
+            text.append(saver.save(figure, f"t2_{domain}_barycenters",
+                                   f"LASA in {name}: recordings (grey), each method's barycenter (colours)"))
     return "\n".join(text)
 
 
@@ -188,6 +217,8 @@ def _t3(part, saver, root, truth: bool = False) -> str:
             quoted = PAPER_T3.get(metric, {}).get(label)
             line.append(mean_std(values) + (f" (paper {quoted[0]} ± {quoted[1]})" if quoted and not truth else ""))
         rows.append(line)
+    if "points_mean" in ok:  # what d_H and d_DTW were measured against: the demos as each aligner saw them
+        rows.append(["points per demo", *[mean_std(ok.loc[ok["label"] == label, "points_mean"], 0) for label in labels]])
     text = [
         ("Errors of each barycenter, mean ± std over the groups; d_H in 1e-2 (data unit), d_DTW as computed. "
          "d_H and d_DTW compare the barycenter with the demos it came from (the paper's reading); "

@@ -166,8 +166,11 @@ def t2_cells(table) -> list[dict]:
     -------
     list of dict
         Keys ``method``, ``metric``, ``time``, ``arc_length`` (mean over groups, NaN if missing), ``groups`` (how
-        many shapes), ``arc_better`` (bool, in the metric's better direction), ``paper_time``, ``paper_arc_length``.
+        many shapes), ``groups_better`` (on how many arc length wins), ``worst`` ((shape, gain) where arc length
+        does worst; gain in the better direction, negative when time wins), ``arc_better`` (bool, in the metric's better direction), ``paper_time``, ``paper_arc_length``.
     """
+    import pandas as pd
+
     cells = []
     for metric, per_method in PAPER_T2.items():
         for method, (paper_time, paper_arc) in per_method.items():
@@ -177,6 +180,9 @@ def t2_cells(table) -> list[dict]:
                 values = pairs.loc[pairs["domain"] == domain, metric] if metric in pairs else []
                 means[domain] = float(np.nanmean(values)) if len(values) else float("nan")
             difference = (means["arc_length"] - means["time"]) * T2_BETTER[metric]
+            by_shape = pairs.pivot_table(index="group", columns="domain", values=metric) if metric in pairs else None
+            gains = (by_shape["arc_length"] - by_shape["time"]) * T2_BETTER[metric] if by_shape is not None and len(
+                by_shape) else pd.Series(dtype=float)
             cells.append(
                 {
                     "method": method,
@@ -184,6 +190,8 @@ def t2_cells(table) -> list[dict]:
                     "time": means["time"],
                     "arc_length": means["arc_length"],
                     "groups": int(pairs["group"].nunique()),
+                    "groups_better": int((gains > 0).sum()),
+                    "worst": (str(gains.idxmin()), float(gains.min())) if len(gains) else None,
                     "arc_better": bool(np.isfinite(difference) and difference > 0),
                     "paper_time": paper_time,
                     "paper_arc_length": paper_arc,
