@@ -36,7 +36,7 @@ def _split(values: np.ndarray, offsets: np.ndarray) -> list[np.ndarray]:
 
 
 def _thin(curve: np.ndarray, max_points: int = 300) -> np.ndarray:
-    """At most about ``max_points`` of a drawn curve's samples, its last one kept (10k-sample recordings draw slowly)."""
+    """About ``max_points`` of a drawn curve's samples, its last one kept (10k-sample recordings draw slowly)."""
     step = max(1, len(curve) // max_points)
     return curve if step == 1 else np.concatenate([curve[::step], curve[-1:]])
 

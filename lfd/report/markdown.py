@@ -109,7 +109,9 @@ def _setting(part, column: str, default: str = "?") -> str:
     """The distinct values of a config column in these rows, as text (``default`` when the column is absent)."""
     if column not in part:
         return default
-    values = [str(int(v)) if isinstance(v, float) and v.is_integer() else str(v) for v in part[column].dropna().unique()]
+    values = [
+        str(int(v)) if isinstance(v, float) and v.is_integer() else str(v) for v in part[column].dropna().unique()
+    ]
     return ", ".join(values) if values else default
 
 

@@ -167,7 +167,8 @@ def t2_cells(table) -> list[dict]:
     list of dict
         Keys ``method``, ``metric``, ``time``, ``arc_length`` (mean over groups, NaN if missing), ``groups`` (how
         many shapes), ``groups_better`` (on how many arc length wins), ``worst`` ((shape, gain) where arc length
-        does worst; gain in the better direction, negative when time wins), ``arc_better`` (bool, in the metric's better direction), ``paper_time``, ``paper_arc_length``.
+        does worst; gain in the better direction, negative when time wins), ``arc_better`` (bool, in the metric's
+        better direction), ``paper_time``, ``paper_arc_length``.
     """
     import pandas as pd
 
@@ -180,9 +181,11 @@ def t2_cells(table) -> list[dict]:
                 values = pairs.loc[pairs["domain"] == domain, metric] if metric in pairs else []
                 means[domain] = float(np.nanmean(values)) if len(values) else float("nan")
             difference = (means["arc_length"] - means["time"]) * T2_BETTER[metric]
-            by_shape = pairs.pivot_table(index="group", columns="domain", values=metric) if metric in pairs else None
-            gains = (by_shape["arc_length"] - by_shape["time"]) * T2_BETTER[metric] if by_shape is not None and len(
-                by_shape) else pd.Series(dtype=float)
+            gains = pd.Series(dtype=float)  # per shape, arc length minus time in the better direction
+            if metric in pairs and len(pairs):
+                by_shape = pairs.pivot_table(index="group", columns="domain", values=metric)  # NaN values dropped
+                if {"time", "arc_length"} <= set(by_shape.columns):
+                    gains = ((by_shape["arc_length"] - by_shape["time"]) * T2_BETTER[metric]).dropna()
             cells.append(
                 {
                     "method": method,
