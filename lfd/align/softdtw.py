@@ -69,7 +69,7 @@ class SoftDTW(Aligner):
             options={"maxiter": self.max_iter},
         )
         barycenter = result.x.reshape(start.shape)
-        paths = [np.asarray(dtw_path(barycenter, x)[0], dtype=np.intp) for x in series]
+        paths = [np.asarray(dtw_path(barycenter, x, be="numpy")[0], dtype=np.intp) for x in series]
         aligned = np.stack([warp_onto(path, x, len(barycenter)) for path, x in zip(paths, series, strict=True)])
         learned = {"objective": float(result.fun), "n_iter": int(result.nit), "paths": paths}
         return Alignment(
