@@ -101,12 +101,14 @@ def common_grid(demos: DemoSet, n_points: int | None = None, parameter: str = "a
 def _uniform_rows(values):  # pragma: no cover - compiled
     """Whether each row of ``values`` (D, n) is, to 1e-12 relative, uniform from its first to its last entry."""
     n_rows, n = values.shape
+    step = 1.0 / (n - 1)
     for row in range(n_rows):
         start, span = values[row, 0], values[row, n - 1] - values[row, 0]
         if not span > 0.0:
             return False
+        scale = 1.0 / span
         for i in range(n):
-            if abs((values[row, i] - start) / span - i / (n - 1)) > 1e-12:
+            if abs((values[row, i] - start) * scale - i * step) > 1e-12:
                 return False
     return True
 
