@@ -25,6 +25,14 @@ def _points(values: np.ndarray, what: str) -> np.ndarray:
     return values
 
 
+def _pair(a: np.ndarray, b: np.ndarray, who: str) -> tuple[np.ndarray, np.ndarray]:
+    """Two finite point sets of the same dimension, or ValueError naming ``who``."""
+    a, b = _points(a, f"{who}: a"), _points(b, f"{who}: b")
+    if a.shape[1] != b.shape[1]:
+        raise ValueError(f"{who}: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
+    return a, b
+
+
 def hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     """Symmetric Hausdorff distance between two point sets.
 
@@ -38,9 +46,7 @@ def hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     float
         ``max(sup_a inf_b |a - b|, sup_b inf_a |a - b|)``, in the unit of the points.
     """
-    a, b = _points(a, "hausdorff: a"), _points(b, "hausdorff: b")
-    if a.shape[1] != b.shape[1]:
-        raise ValueError(f"hausdorff: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
+    a, b = _pair(a, b, "hausdorff")
     return float(max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0]))
 
 
@@ -59,9 +65,7 @@ def dtw_score(a: np.ndarray, b: np.ndarray) -> float:
         fresh process saves tslearn's ~8 s of compilation) and in O(n_b) memory (tslearn fills the whole
         (n_a, n_b) matrix: 0.8 GB for two 10k-sample recordings).
     """
-    a, b = _points(a, "dtw_score: a"), _points(b, "dtw_score: b")
-    if a.shape[1] != b.shape[1]:
-        raise ValueError(f"dtw_score: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
+    a, b = _pair(a, b, "dtw_score")
     return float(_dtw_score(a, b))
 
 
