@@ -28,10 +28,30 @@ def _readonly(array: np.ndarray) -> np.ndarray:
     return array
 
 
+@numba.njit(cache=True, nogil=True, fastmath={"reassoc"})  # reassociation only: NaN and inf keep their meaning
+def _all_good(t, x):  # pragma: no cover - compiled
+    """Branch-free reductions that the compiler vectorizes: ``v * 0`` is NaN exactly for NaN or infinite ``v``."""
+    poison = 0.0
+    for i in range(t.shape[0]):
+        poison += t[i] * 0.0
+    flat = x.reshape(-1)
+    for i in range(flat.shape[0]):
+        poison += flat[i] * 0.0
+    smallest_step = 0.0
+    for i in range(1, t.shape[0]):
+        smallest_step = min(smallest_step, t[i] - t[i - 1])
+    return poison == 0.0 and smallest_step >= 0.0
+
+
 @numba.njit(cache=True, nogil=True)
 def first_problems(t, x):  # pragma: no cover - compiled
-    """One pass over the samples: first non-finite time, first non-finite position row, first decreasing time."""
+    """First non-finite time, first non-finite position row, first decreasing time (-1 where there is none).
+
+    A fast pass of reductions answers for good data; only bad data pays for the search of the first index.
+    """
     bad_t, bad_x, decreasing = -1, -1, -1
+    if _all_good(t, x):
+        return bad_t, bad_x, decreasing
     for i in range(t.shape[0]):
         if bad_t < 0 and not np.isfinite(t[i]):
             bad_t = i

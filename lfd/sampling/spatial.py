@@ -31,6 +31,8 @@ from dataclasses import dataclass
 
 import numba
 import numpy as np
+from numba import types
+from numba.extending import intrinsic
 
 from lfd.demos import Demo, DemoError, DemoSet, check_samples, first_problems
 
@@ -164,18 +166,31 @@ def _capacity(x, delta, tolerance):  # pragma: no cover - compiled
 _INVALID = -2  # the batch kernel's count for a recording that fails validation
 
 
+@intrinsic
+def _as_pointer(typingctx, address):  # pragma: no cover - compiled
+    """A float64 pointer from a memory address, so the batch kernel reads each caller's array where it lies."""
+    signature = types.CPointer(types.float64)(types.intp)
+
+    def codegen(context, builder, signature, arguments):
+        return builder.inttoptr(arguments[0], context.get_value_type(types.CPointer(types.float64)))
+
+    return signature, codegen
+
+
 @numba.njit(cache=True, parallel=True)
-def _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts):  # pragma: no cover
-    for i in numba.prange(offsets.shape[0] - 1):
-        start, stop = offsets[i], offsets[i + 1]
-        out_start, out_stop = out_offsets[i], out_offsets[i + 1]
-        bad_t, bad_x, decreasing = first_problems(t_all[start:stop], x_all[start:stop])
+def _batch_kernel(  # pragma: no cover - compiled
+    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_x, counts
+):
+    # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no packing copy.
+    for i in numba.prange(lengths.shape[0]):
+        t = numba.carray(_as_pointer(t_addresses[i]), (lengths[i],))
+        x = numba.carray(_as_pointer(x_addresses[i]), (lengths[i], n_dims))
+        bad_t, bad_x, decreasing = first_problems(t, x)
         if bad_t >= 0 or bad_x >= 0 or decreasing >= 0:
             counts[i] = _INVALID
             continue
-        counts[i] = _spatial_sampling_kernel(
-            t_all[start:stop], x_all[start:stop], delta, tolerance, out_t[out_start:out_stop], out_x[out_start:out_stop]
-        )
+        window = slice(out_offsets[i], out_offsets[i + 1])
+        counts[i] = _spatial_sampling_kernel(t, x, delta, tolerance, out_t[window], out_x[window])
 
 
 def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
@@ -310,16 +325,15 @@ def spatial_sampling_batch(
         raise DemoError(
             f"demo '{labels[other]}': {checked[other][1].shape[1]} dimensions, but demo '{labels[0]}' has {first}"
         )
-    lengths = np.array([x.shape[0] for _, x in checked])
-    offsets = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
-    t_all = np.concatenate([t for t, _ in checked])
-    x_all = np.concatenate([x for _, x in checked])
-    capacities = lengths.astype(np.int64) + 1
-    out_offsets = np.concatenate([[0], np.cumsum(capacities)]).astype(np.int64)
+    n_dims = checked[0][1].shape[1]
+    lengths = np.array([x.shape[0] for _, x in checked], dtype=np.int64)
+    t_addresses = np.array([t.ctypes.data for t, _ in checked], dtype=np.intp)
+    x_addresses = np.array([x.ctypes.data for _, x in checked], dtype=np.intp)
+    out_offsets = np.concatenate([[0], np.cumsum(lengths + 1)]).astype(np.int64)
     out_t = np.empty(out_offsets[-1])
-    out_x = np.empty((out_offsets[-1], x_all.shape[1]))
+    out_x = np.empty((out_offsets[-1], n_dims))
     counts = np.empty(len(checked), dtype=np.int64)
-    _batch_kernel(t_all, x_all, offsets, out_offsets, delta, tolerance, out_t, out_x, counts)
+    _batch_kernel(t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_x, counts)
     results = []
     for i, (t, x) in enumerate(checked):
         window = slice(out_offsets[i], out_offsets[i + 1])
