@@ -3,7 +3,9 @@ symbol 17; pose spatial sampling's throughput.
 
 Prints, for delta = 0.001 and 0.01 m: the time of each form over the six recordings, the speed-up, the throughput in
 input samples per second on one core, the batched form's time on 1 and on all cores, and SS's time over the memory
-floor (one numpy pass, ``t.sum()`` and ``x.sum()``, reading the same bytes), the two timed side by side in one loop.
+floor (one numpy pass, ``t.sum()`` and ``x.sum()``, reading the same bytes), timed side by side in one loop with the
+compiled pass alone (the same call with its output buffers given), which splits SS's time into the pass and the Python
+call around it.
 Then pose SS (the six position recordings with an orientation path that turns with them, lam = 0.05 m/rad) in input
 samples per second on one core.
 
@@ -24,6 +26,7 @@ from scipy.spatial.transform import Rotation
 import lfd
 from lfd.datasets import load_autolab
 from lfd.sampling.reference import python_spatial_sampling
+from lfd.sampling.spatial import _spatial_sampling_kernel
 
 
 def side_by_side(functions, repeats: int) -> list[float]:
@@ -76,13 +79,16 @@ def main() -> None:
         compiled_time = best_time(lambda: [lfd.spatial_sampling(t, x, delta, tolerance) for t, x in zip(ts, xs)],
                                   args.repeats)
         batch_one = best_time(lambda: lfd.spatial_sampling_batch(ts, xs, delta, tolerance), args.repeats)
-        floor_time, ss_time = side_by_side(
+        buffers = [(np.empty(len(x) + 1), np.empty(len(x) + 1), np.empty((len(x) + 1, 3))) for x in xs]
+        floor_time, ss_time, pass_time = side_by_side(
             [
                 lambda: [(t.sum(), x.sum()) for t, x in zip(ts, xs)],
                 lambda: [lfd.spatial_sampling(t, x, delta, tolerance) for t, x in zip(ts, xs)],
+                lambda: [_spatial_sampling_kernel(t, x, delta, tolerance, *out, 0, 0) for t, x, out in zip(ts, xs, buffers)],
             ],
             args.repeats,
         )
+        n_out = sum(len(lfd.spatial_sampling(t, x, delta, tolerance)) for t, x in zip(ts, xs))
         numba.set_num_threads(cores)
         batch_all = best_time(lambda: lfd.spatial_sampling_batch(ts, xs, delta, tolerance), args.repeats)
         print(
@@ -95,6 +101,11 @@ def main() -> None:
             f"  memory floor (t.sum(), x.sum() per recording) {floor_time * 1e6:.1f} us, SS {ss_time * 1e6:.1f} us "
             f"side by side: SS / floor = {ss_time / floor_time:.2f}x (target <= 2x); per recording "
             f"{ss_time / len(xs) * 1e6:.1f} us vs {floor_time / len(xs) * 1e6:.1f} us"
+        )
+        print(
+            f"  of which the compiled pass (checks and {n_out} outputs, buffers given) {pass_time * 1e6:.1f} us = "
+            f"{pass_time / floor_time:.2f}x the floor; the Python call around it (shape checks, 3 buffers, dispatch, "
+            f"3 views, the result) {(ss_time - pass_time) / len(xs) * 1e6:.1f} us per recording"
         )
 
     # scaling on a larger batch, where thread start-up is amortised: 64 copies of the six recordings

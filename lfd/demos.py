@@ -85,24 +85,27 @@ def check_samples(t, x, label: str = "demo", scan: bool = True) -> tuple[np.ndar
         Naming ``label`` and the problem: shapes, fewer than 2 samples, NaN or infinite values, decreasing times.
     """
     t = np.ascontiguousarray(t, dtype=np.float64)
-    where = f"demo '{label}'"
-    if t.ndim != 1:
-        raise DemoError(f"{where}: t must be 1-D (n_samples,), got shape {t.shape}")
     if x is None:  # the times are their own one-column stand-in for the positions
-        return check_samples(t, t[:, None], label, scan)[0], np.empty((t.shape[0], 0))
+        _, x = check_samples(t, t.reshape(-1, 1) if t.ndim == 1 else t, label, scan)
+        return t, np.empty((t.shape[0], 0))
     x = np.ascontiguousarray(x, dtype=np.float64)
     if x.ndim == 1:
         x = x[:, None]
-    if x.ndim != 2:
-        raise DemoError(f"{where}: x must be 2-D (n_samples, n_dims), got shape {x.shape}")
-    if x.shape[1] == 0:
-        raise DemoError(f"{where}: x has no dimensions (shape {x.shape})")
-    if t.shape[0] != x.shape[0]:
-        raise DemoError(f"{where}: t has {t.shape[0]} samples but x has {x.shape[0]}")
-    if t.shape[0] < 2:
-        raise DemoError(f"{where}: {t.shape[0]} sample(s); a demonstration needs at least 2")
+    t_shape, x_shape = t.shape, x.shape  # (each .shape builds a tuple: read once, on the hot path of SS)
+    if len(t_shape) != 1 or len(x_shape) != 2 or x_shape[1] == 0 or t_shape[0] != x_shape[0] or t_shape[0] < 2:
+        where = f"demo '{label}'"
+        if len(t_shape) != 1:
+            raise DemoError(f"{where}: t must be 1-D (n_samples,), got shape {t_shape}")
+        if len(x_shape) != 2:
+            raise DemoError(f"{where}: x must be 2-D (n_samples, n_dims), got shape {x_shape}")
+        if x_shape[1] == 0:
+            raise DemoError(f"{where}: x has no dimensions (shape {x_shape})")
+        if t_shape[0] != x_shape[0]:
+            raise DemoError(f"{where}: t has {t_shape[0]} samples but x has {x_shape[0]}")
+        raise DemoError(f"{where}: {t_shape[0]} sample(s); a demonstration needs at least 2")
     if not scan:
         return t, x
+    where = f"demo '{label}'"
     bad_t, bad_x, decreasing = first_problems(t, x)
     for name, values, first in (("t", t, bad_t), ("x", x, bad_x)):
         if first >= 0:

@@ -152,6 +152,21 @@ def test_include_end_appends_the_last_sample():
 
 
 @PROPERTY
+@given(paths(), st.floats(-10, 10, allow_nan=False, allow_subnormal=False))
+def test_a_constant_extra_coordinate_changes_nothing(case, value):
+    """A constant coordinate adds exactly zero to every distance, so the outputs keep their bits. Three dimensions run
+    the compiled form with the point in registers, the others the form with an array: 2-D paths padded to 3-D check
+    the first against the second, 3-D paths padded to 4-D the second against the first."""
+    t, x, delta = case
+    base = lfd.spatial_sampling(t, x, delta, include_end=True)
+    wider = lfd.spatial_sampling(t, np.column_stack([x, np.full(len(x), value)]), delta, include_end=True)
+    np.testing.assert_array_equal(wider.x[:, :-1], base.x)
+    np.testing.assert_array_equal(wider.x[:, -1], np.full(len(base), value))
+    np.testing.assert_array_equal(wider.t, base.t)
+    np.testing.assert_array_equal(wider.s, base.s)
+
+
+@PROPERTY
 @given(st.lists(paths(max_vertices=12), min_size=1, max_size=6))
 def test_batch_equals_one_by_one(cases):
     dims = cases[0][1].shape[1]

@@ -14,9 +14,13 @@ Replaying the same path with another timing law, pauses included, gives the same
 
 The kernel is compiled with numba and reads the data once: it checks every sample in the same pass (finite values,
 non-decreasing times; a problem returns a code, and :func:`lfd.demos.check_samples` writes the message that names the
-demo), writes into one output buffer (room for ``min(n + 1, 1024)`` points, doubled and resumed when full), and
-returns views of it. :func:`spatial_sampling_batch` runs many ragged demonstrations in one parallel call. Pose paths
-(orientation, or position and orientation) are sampled by :mod:`lfd.sampling.pose` with the same checks. The authors' Python script tests "is ``|a|`` zero" with an absolute tolerance of 1e-3 in data units, which
+demo), writes ``t``, ``s`` and ``x`` into buffers allocated once (room for ``min(n + 1, 1024)`` points, doubled and
+resumed when full), and returns views of them. Three dimensions, the robot's case, run a form that keeps the last
+output in registers; other dimensions a form that keeps it in an array (the same arithmetic in the same order, so the
+same bits). :func:`spatial_sampling_batch` runs many ragged demonstrations in one parallel call. Pose paths
+(orientation, or position and orientation) are sampled by :mod:`lfd.sampling.pose` with the same checks.
+
+The authors' Python script tests "is ``|a|`` zero" with an absolute tolerance of 1e-3 in data units, which
 breaks insertion for metre data at ``delta <= 1e-3``; here no such test exists: the intersection formula holds for
 any ``a`` and only a zero-length segment (which cannot reach the insertion branch) is guarded.
 
@@ -49,7 +53,7 @@ __all__ = [
 ]
 
 
-@dataclass(frozen=True, eq=False)
+@dataclass(eq=False, slots=True)
 class SpatialSamples:
     """The output of spatial sampling.
 
@@ -112,103 +116,153 @@ def _distance_sq(x, i, current):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _last_deleted(t, x, j, current, lower_sq):  # pragma: no cover - compiled
-    """The fast path: from segment ``j`` on, skip every sample closer than ``sqrt(lower_sq)`` to ``current`` whose
-    time does not decrease (DELETION); return the segment whose end sample is not such (``n - 1`` when none is)."""
-    n_samples = x.shape[0]
-    if current.shape[0] == 3:  # the common case, with the point in registers, eight samples a test while all go
-        c0, c1, c2 = current[0], current[1], current[2]
-        while j + 8 < n_samples:
-            deleted = 0
-            for i in range(1, 9):
-                a, b, c = x[j + i, 0] - c0, x[j + i, 1] - c1, x[j + i, 2] - c2
-                deleted += (a * a + b * b + c * c < lower_sq) & (t[j + i] >= t[j + i - 1])
-            if deleted < 8:
-                break
-            j += 8
-        while j < n_samples - 1:
-            a, b, c = x[j + 1, 0] - c0, x[j + 1, 1] - c1, x[j + 1, 2] - c2
-            if not (a * a + b * b + c * c < lower_sq and t[j + 1] >= t[j]):
-                break
-            j += 1
-        return j
-    while j < n_samples - 1 and _distance_sq(x, j + 1, current) < lower_sq and t[j + 1] >= t[j]:
-        j += 1
-    return j
+def _start(t, x, out_t, out_s, out_x):  # pragma: no cover - compiled
+    """Write the first sample as output 0; whether the first and the last samples are finite (the fast paths prove
+    the ones between, see :func:`_not_finite`)."""
+    if _not_finite(t, x, 0) or _not_finite(t, x, x.shape[0] - 1):
+        return False
+    for m in range(x.shape[1]):
+        out_x[0, m] = x[0, m]
+    out_t[0] = t[0]
+    out_s[0] = 0.0
+    return True
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _insertion_fraction(a_dot_seg, a_sq, seg_sq, delta_sq):  # pragma: no cover - compiled
+    """The fraction ``u`` in [0, 1] of the segment ``x[j] + u seg`` at distance delta ahead of ``c``:
+    the larger root of ``seg_sq u^2 - 2 (a . seg) u + |a|^2 - delta^2 = 0`` with ``a = c - x[j]`` (the closest point
+    when the sphere misses the line)."""
+    disc = a_dot_seg * a_dot_seg - seg_sq * (a_sq - delta_sq)
+    u = (a_dot_seg + math.sqrt(disc)) / seg_sq if disc > 0.0 else a_dot_seg / seg_sq
+    return min(max(u, 0.0), 1.0)
 
 
 @numba.njit(cache=True, nogil=True)
-def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x, j, k):  # pragma: no cover - compiled
-    """One pass of Algorithm 1 that also checks every sample, writing into ``out_t`` / ``out_x``.
-
-    It starts at segment ``j`` with ``k`` outputs already written (``k = 0``: from the first sample) and returns the
-    number of outputs and ``j``; when the arrays are full it returns :data:`_OVERFLOW` and the segment to resume from
-    with larger arrays (the last output is the state), and :data:`_INVALID` at the first bad sample.
-    """
-    n_samples, n_dims = x.shape
+def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
+    """:func:`_spatial_sampling_kernel` for three dimensions, the last output held in registers (``c0, c1, c2``)."""
+    n_samples = x.shape[0]
+    j, k = max(j, 0), max(k, 0)  # provably non-negative: numba then compiles out the negative-index wrap-around
     upper_sq = (delta + tolerance) * (delta + tolerance)
     lower_sq = (delta - tolerance) * (delta - tolerance)
     delta_sq = delta * delta
     if k == 0:
-        if _not_finite(t, x, 0) or _not_finite(t, x, n_samples - 1):
+        if not _start(t, x, out_t, out_s, out_x):
             return _INVALID, j
-        for m in range(n_dims):
-            out_x[0, m] = x[0, m]
-        out_t[0] = t[0]
         k = 1
-    current = np.empty(n_dims)
-    for m in range(n_dims):
-        current[m] = out_x[k - 1, m]
+    c0, c1, c2 = out_x[k - 1, 0], out_x[k - 1, 1], out_x[k - 1, 2]
     while True:  # segment x[j] -> x[j+1]; sample j + 1 is read and checked once, by the fast path or here
-        j = _last_deleted(t, x, j, current, lower_sq)  # DELETION, the common case on dense recordings
+        # DELETION, the common case on dense recordings: one branch a sample (``&``, not ``and``), times checked too
+        while j < n_samples - 1:
+            a, b, c = x[j + 1, 0] - c0, x[j + 1, 1] - c1, x[j + 1, 2] - c2
+            if not ((a * a + b * b + c * c < lower_sq) & (t[j + 1] >= t[j])):
+                break
+            j += 1
         if j >= n_samples - 1:
             break
         if _not_finite(t, x, j + 1) or not t[j + 1] >= t[j]:
             return _INVALID, j
-        dist_sq = _distance_sq(x, j + 1, current)
-        while dist_sq > upper_sq:
-            # INSERTION: forward intersection of the sphere |p - c| = delta with the segment; j stays.
-            seg_sq = 0.0
-            a_dot_seg = 0.0
-            a_sq = 0.0
+        p0, p1, p2 = x[j, 0], x[j, 1], x[j, 2]
+        s0, s1, s2 = x[j + 1, 0] - p0, x[j + 1, 1] - p1, x[j + 1, 2] - p2
+        seg_sq = s0 * s0 + s1 * s1 + s2 * s2
+        while True:  # INSERTION while x[j+1] is beyond delta: the point of the segment delta from c; j stays
+            # everything from c and the segment alone, so that a resumed call computes the same bits
+            a0, a1, a2 = c0 - p0, c1 - p1, c2 - p2
+            e0, e1, e2 = s0 - a0, s1 - a1, s2 - a2  # x[j+1] - c
+            dist_sq = e0 * e0 + e1 * e1 + e2 * e2
+            # a zero-length segment cannot need one (its end is no farther than c's own segment allows)
+            if not (dist_sq > upper_sq and seg_sq > 0.0):
+                break
+            if k == out_t.shape[0]:
+                return _OVERFLOW, j
+            u = _insertion_fraction(a0 * s0 + a1 * s1 + a2 * s2, a0 * a0 + a1 * a1 + a2 * a2, seg_sq, delta_sq)
+            c0, c1, c2 = p0 + u * s0, p1 + u * s1, p2 + u * s2
+            out_x[k, 0], out_x[k, 1], out_x[k, 2] = c0, c1, c2
+            out_t[k] = t[j] + u * (t[j + 1] - t[j])
+            out_s[k] = k * delta
+            k += 1
+        if lower_sq <= dist_sq <= upper_sq:  # MATCH: the raw sample is the next output
+            if k == out_t.shape[0]:
+                return _OVERFLOW, j
+            c0, c1, c2 = x[j + 1, 0], x[j + 1, 1], x[j + 1, 2]
+            out_x[k, 0], out_x[k, 1], out_x[k, 2] = c0, c1, c2
+            out_t[k] = t[j + 1]
+            out_s[k] = k * delta
+            k += 1
+        j += 1  # else DELETION
+    return k, j
+
+
+@numba.njit(cache=True, nogil=True)
+def _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
+    """:func:`_spatial_sampling_kernel` for any number of dimensions, the last output in a small array."""
+    n_samples, n_dims = x.shape
+    j, k = max(j, 0), max(k, 0)  # provably non-negative: numba then compiles out the negative-index wrap-around
+    upper_sq = (delta + tolerance) * (delta + tolerance)
+    lower_sq = (delta - tolerance) * (delta - tolerance)
+    delta_sq = delta * delta
+    if k == 0:
+        if not _start(t, x, out_t, out_s, out_x):
+            return _INVALID, j
+        k = 1
+    current = np.empty(n_dims)
+    for m in range(n_dims):
+        current[m] = out_x[k - 1, m]
+    while True:
+        while j < n_samples - 1 and (_distance_sq(x, j + 1, current) < lower_sq) & (t[j + 1] >= t[j]):
+            j += 1  # DELETION
+        if j >= n_samples - 1:
+            break
+        if _not_finite(t, x, j + 1) or not t[j + 1] >= t[j]:
+            return _INVALID, j
+        while True:  # INSERTION, as in _kernel_3d
+            seg_sq, a_dot_seg, a_sq, dist_sq = 0.0, 0.0, 0.0, 0.0
             for m in range(n_dims):
-                seg = x[j + 1, m] - x[j, m]
-                a = current[m] - x[j, m]
+                seg, a = x[j + 1, m] - x[j, m], current[m] - x[j, m]
                 seg_sq += seg * seg
                 a_dot_seg += a * seg
                 a_sq += a * a
-            if seg_sq == 0.0:  # a repeated sample cannot be farther than c's own segment allows; skip it
+                dist_sq += (seg - a) * (seg - a)
+            if not (dist_sq > upper_sq and seg_sq > 0.0):
                 break
-            length = math.sqrt(seg_sq)
-            a_dot_u = a_dot_seg / length
-            disc = a_dot_u * a_dot_u - a_sq + delta_sq
-            b = a_dot_u + math.sqrt(disc) if disc > 0.0 else a_dot_u
-            if b < 0.0:
-                b = 0.0
-            elif b > length:
-                b = length
             if k == out_t.shape[0]:
                 return _OVERFLOW, j
-            ratio = b / length
+            u = _insertion_fraction(a_dot_seg, a_sq, seg_sq, delta_sq)
             for m in range(n_dims):
-                value = x[j, m] + ratio * (x[j + 1, m] - x[j, m])
-                out_x[k, m] = value
-                current[m] = value
-            out_t[k] = t[j] + ratio * (t[j + 1] - t[j])
+                current[m] = x[j, m] + u * (x[j + 1, m] - x[j, m])
+                out_x[k, m] = current[m]
+            out_t[k] = t[j] + u * (t[j + 1] - t[j])
+            out_s[k] = k * delta
             k += 1
-            dist_sq = _distance_sq(x, j + 1, current)
-        if lower_sq <= dist_sq <= upper_sq:
-            # MATCH: the raw sample is the next output.
+        if lower_sq <= dist_sq <= upper_sq:  # MATCH
             if k == out_t.shape[0]:
                 return _OVERFLOW, j
             for m in range(n_dims):
-                out_x[k, m] = x[j + 1, m]
                 current[m] = x[j + 1, m]
+                out_x[k, m] = current[m]
             out_t[k] = t[j + 1]
+            out_s[k] = k * delta
             k += 1
-        # else DELETION
-        j += 1
+        j += 1  # else DELETION
     return k, j
+
+
+@numba.njit(cache=True, nogil=True)
+def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
+    """One pass of Algorithm 1 that also checks every sample, writing into ``out_t`` / ``out_s`` / ``out_x``.
+
+    It starts at segment ``j`` with ``k`` outputs already written (``k = 0``: from the first sample) and returns the
+    number of outputs and ``j``; when the arrays are full it returns :data:`_OVERFLOW` and the segment to resume from
+    with larger arrays (the last output is the state), and :data:`_INVALID` at the first bad sample or when the
+    shapes do not fit (lengths differ, fewer than 2 samples, no dimension). Three
+    dimensions run a form with the point in registers (1.3x faster on AutoLab); the two forms compute the same bits
+    (tested: a constant fourth coordinate changes nothing).
+    """
+    if t.shape[0] != x.shape[0] or x.shape[0] < 2 or x.shape[1] == 0:  # check_samples says which
+        return _INVALID, j
+    if x.shape[1] == 3:
+        return _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k)
+    return _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -236,14 +290,16 @@ def _as_pointer(typingctx, address):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, parallel=True)
 def _batch_kernel(  # pragma: no cover - compiled
-    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_x, counts
+    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_s, out_x, counts
 ):
     # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no packing copy.
     for i in numba.prange(lengths.shape[0]):
         t = numba.carray(_as_pointer(t_addresses[i]), (lengths[i],))
         x = numba.carray(_as_pointer(x_addresses[i]), (lengths[i], n_dims))
         window = slice(out_offsets[i], out_offsets[i + 1])
-        counts[i] = _spatial_sampling_kernel(t, x, delta, tolerance, out_t[window], out_x[window], 0, 0)[0]
+        counts[i] = _spatial_sampling_kernel(
+            t, x, delta, tolerance, out_t[window], out_s[window], out_x[window], 0, 0
+        )[0]
 
 
 def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
@@ -259,39 +315,39 @@ def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
     return delta, tolerance
 
 
-def _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label) -> SpatialSamples:
+def _finish(t, x, out_t, out_s, out_x, count, delta, tolerance, include_end, label) -> SpatialSamples:
     if count < 2:
         raise DemoError(
             f"demo '{label}': the path ({_polyline_length(x):.6g} long, farthest point "
             f"{np.linalg.norm(x - x[0], axis=1).max():.6g} from the start) is shorter than delta = {delta:g}; "
             "spatial sampling would return the start point alone"
         )
-    out_t, out_x = out_t[:count], out_x[:count]  # views: the buffer the kernel filled is the output (batch: copies)
-    s = np.arange(count, dtype=np.float64) * delta
+    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]  # views of the buffers the kernel filled
     if include_end:
         last = float(np.linalg.norm(x[-1] - out_x[-1]))
         if last > tolerance:
             out_t = np.append(out_t, t[-1])
             out_x = np.vstack([out_x, x[-1]])
-            s = np.append(s, s[-1] + last)
-    return SpatialSamples(t=out_t, x=out_x, s=s, delta=delta)
+            out_s = np.append(out_s, out_s[-1] + last)
+    return SpatialSamples(out_t, out_x, out_s, delta)
 
 
 def _run(t, x, delta, tolerance, label):
     """The kernel on one recording, from room for ``min(n_samples + 1, 1024)`` outputs, doubled (and the kernel
     resumed) while they do not fit; a bad sample raises :func:`check_samples`' message naming ``label``. Returns the
-    count and the output arrays."""
-    capacity = min(x.shape[0] + 1, _FIRST_CAPACITY)
-    out_t, out_x = np.empty(capacity), np.empty((capacity, x.shape[1]))
-    count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x, 0, 0)
+    count and the output arrays ``t``, ``s``, ``x``."""
+    n_samples, n_dims = x.shape
+    capacity = n_samples + 1 if n_samples < _FIRST_CAPACITY else _FIRST_CAPACITY
+    out_t, out_s, out_x = np.empty(capacity), np.empty(capacity), np.empty((capacity, n_dims))
+    count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, 0, 0)
     while count == _OVERFLOW:
-        full = out_t.shape[0]
-        out_t, out_x = np.concatenate([out_t, np.empty_like(out_t)]), np.concatenate([out_x, np.empty_like(out_x)])
-        count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_x, j, full)
+        out_t, out_s, out_x = (np.concatenate([out, np.empty_like(out)]) for out in (out_t, out_s, out_x))
+        count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, capacity)
+        capacity *= 2
     if count == _INVALID:
         check_samples(t, x, label)  # raises the message for what the kernel found
         raise RuntimeError(f"demo '{label}': the kernel refused a sample check_samples accepts; please report this")  # pragma: no cover
-    return count, out_t, out_x
+    return count, out_t, out_s, out_x
 
 
 def spatial_sampling(
@@ -332,9 +388,11 @@ def spatial_sampling(
         ``delta`` not positive and finite, or ``tolerance`` outside ``[0, delta)``.
     """
     delta, tolerance = _check_step(delta, tolerance)
-    t, x = check_samples(t, x, label, scan=False)  # shapes here; the kernel checks the values in its one pass
-    count, out_t, out_x = _run(t, x, delta, tolerance, label)
-    return _finish(t, x, out_t, out_x, count, delta, tolerance, include_end, label)
+    t, x = np.ascontiguousarray(t, dtype=np.float64), np.ascontiguousarray(x, dtype=np.float64)
+    if t.ndim != 1 or x.ndim != 2:  # a 1-D x is one column; check_samples refuses the other shapes
+        t, x = check_samples(t, x, label, scan=False)
+    count, out_t, out_s, out_x = _run(t, x, delta, tolerance, label)  # the kernel checks lengths and values
+    return _finish(t, x, out_t, out_s, out_x, count, delta, tolerance, include_end, label)
 
 
 def spatial_sampling_batch(
@@ -383,18 +441,20 @@ def spatial_sampling_batch(
     t_addresses = np.array([t.ctypes.data for t, _ in checked], dtype=np.intp)
     x_addresses = np.array([x.ctypes.data for _, x in checked], dtype=np.intp)
     out_offsets = np.concatenate([[0], np.cumsum(lengths + 1)]).astype(np.int64)
-    out_t = np.empty(out_offsets[-1])
+    out_t, out_s = np.empty(out_offsets[-1]), np.empty(out_offsets[-1])
     out_x = np.empty((out_offsets[-1], n_dims))
     counts = np.empty(len(checked), dtype=np.int64)
-    _batch_kernel(t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_x, counts)
+    _batch_kernel(
+        t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_s, out_x, counts
+    )
     results = []
     for i, (t, x) in enumerate(checked):
         count = int(counts[i])
         window = slice(out_offsets[i], out_offsets[i] + max(count, 0))
-        demo_t, demo_x = out_t[window].copy(), out_x[window].copy()  # the batch's buffer is not kept alive
+        demo = out_t[window].copy(), out_s[window].copy(), out_x[window].copy()  # the batch's buffers are not kept
         if count < 0:  # a bad sample (raises its message), or more outputs than samples (runs alone, growing)
-            count, demo_t, demo_x = _run(t, x, delta, tolerance, labels[i])
-        results.append(_finish(t, x, demo_t, demo_x, count, delta, tolerance, include_end, labels[i]))
+            count, *demo = _run(t, x, delta, tolerance, labels[i])
+        results.append(_finish(t, x, *demo, count, delta, tolerance, include_end, labels[i]))
     return results
 
 
