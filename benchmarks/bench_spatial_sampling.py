@@ -54,6 +54,25 @@ def best_time(function, repeats: int) -> float:
     return best
 
 
+def per_output_on_a_line(repeats: int) -> None:
+    """The cost of one output of the compiled pass on a straight line of 60,000 samples, 45 samples a millimetre on
+    average, sampled at 1 mm: regular spacing (the CPU predicts where each run of deletions ends) against spacing
+    jittered by +-50 % (it cannot), each against the same line with no output (delta = 1 km)."""
+    n = 60_000
+    for jitter in (0.0, 0.5):
+        steps = (1.0 + jitter * np.random.default_rng(0).uniform(-1.0, 1.0, n)) / 45.0 * 1e-3
+        x = np.zeros((n, 3))
+        x[:, 0] = np.cumsum(steps)
+        t = np.arange(n) * 1e-3
+        buffers = np.empty(n + 1), np.empty(n + 1), np.empty((n + 1, 3))
+        times, counts = [], []
+        for delta in (1e3, 1e-3):
+            counts.append(_spatial_sampling_kernel(t, x, delta, delta * 1e-3, *buffers, 0, 0)[0])
+            times.append(best_time(lambda: _spatial_sampling_kernel(t, x, delta, delta * 1e-3, *buffers, 0, 0), repeats))
+        print(f"  on a straight line, spacing {'regular' if jitter == 0 else 'jittered +-50 %'}: "
+              f"{(times[1] - times[0]) / (counts[1] - counts[0]) * 1e9:.0f} ns an output ({counts[1]} outputs)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--root", type=Path, default=None, help="AutoLab root folder (default: symbol 17 shipped with lfd)")
@@ -65,6 +84,7 @@ def main() -> None:
     n_samples = sum(len(x) for x in xs)
     cores = numba.config.NUMBA_NUM_THREADS
     print(f"AutoLab symbol {symbol.name}: {len(xs)} recordings, {n_samples} samples in all; numba threads: {cores}")
+    passes = {}
     for delta in (0.001, 0.01):
         tolerance = delta * 1e-3
         # compile, and check the two forms agree before timing them
@@ -104,9 +124,14 @@ def main() -> None:
         )
         print(
             f"  of which the compiled pass (checks and {n_out} outputs, buffers given) {pass_time * 1e6:.1f} us = "
-            f"{pass_time / floor_time:.2f}x the floor; the Python call around it (shape checks, 3 buffers, dispatch, "
-            f"3 views, the result) {(ss_time - pass_time) / len(xs) * 1e6:.1f} us per recording"
+            f"{pass_time / floor_time:.2f}x the floor; the Python call around it (array checks, 3 buffers, 3 views, "
+            f"the result) {(ss_time - pass_time) / len(xs) * 1e6:.1f} us per recording"
         )
+        passes[delta] = pass_time, n_out
+    (fine, n_fine), (coarse, n_coarse) = passes[0.001], passes[0.01]
+    print(f"  each output of the compiled pass: {(fine - coarse) / (n_fine - n_coarse) * 1e9:.0f} ns "
+          f"((pass at 1 mm - pass at 1 cm) / ({n_fine} - {n_coarse}) outputs)")
+    per_output_on_a_line(args.repeats)
 
     # scaling on a larger batch, where thread start-up is amortised: 64 copies of the six recordings
     many_t, many_x = ts * 64, xs * 64

@@ -160,10 +160,12 @@ def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
             j += 1
         if j >= n_samples - 1:
             break
-        if _not_finite(t, x, j + 1) or not t[j + 1] >= t[j]:
-            return _INVALID, j
         p0, p1, p2 = x[j, 0], x[j, 1], x[j, 2]
         s0, s1, s2 = x[j + 1, 0] - p0, x[j + 1, 1] - p1, x[j + 1, 2] - p2
+        # x[j] is finite (checked as a sample before), so x[j+1] is exactly when the step is (v * 0 is NaN for
+        # NaN and inf alone, the test of _not_finite on values already in registers)
+        if s0 * 0.0 + s1 * 0.0 + s2 * 0.0 != 0.0 or not t[j + 1] >= t[j]:
+            return _INVALID, j
         seg_sq = s0 * s0 + s1 * s1 + s2 * s2
         while True:  # INSERTION while x[j+1] is beyond delta: the point of the segment delta from c; j stays
             # everything from c and the segment alone, so that a resumed call computes the same bits
