@@ -228,6 +228,20 @@ def test_batch_equals_one_by_one(cases, with_positions):
             np.testing.assert_array_equal(getattr(one, name), getattr(single, name))
 
 
+
+def test_batch_with_a_recording_of_more_outputs_than_its_window():
+    """A recording with more outputs than its batch window (min(n + 1, 1024)) runs again alone: still equal."""
+    u = np.linspace(0.0, 12 * np.pi, 3000)
+    x = np.column_stack([np.cos(u), np.sin(u), 0.05 * u])
+    q = Rotation.from_rotvec(np.column_stack([0 * u, 0 * u, u])).as_quat()
+    ts = [np.linspace(0.0, 3.0, 3000), np.linspace(0.0, 1.0, 50)]
+    xs, qs = [x, x[:50]], [q, q[:50]]
+    singles = [lfd.pose_spatial_sampling(t, xi, qi, 0.01, lam=0.05) for t, xi, qi in zip(ts, xs, qs)]
+    assert len(singles[0]) > 3000
+    for single, batched in zip(singles, lfd.pose_spatial_sampling_batch(ts, xs, qs, 0.01, lam=0.05), strict=True):
+        for name in ("t", "x", "q", "s"):
+            np.testing.assert_array_equal(getattr(batched, name), getattr(single, name))
+
 def test_autolab_symbol_17_at_lam_zero_gives_the_position_counts(autolab_recordings):
     """Real recordings with a turning orientation; lam = 0: the position SS counts of test_spatial_sampling."""
     ts = [np.linspace(0, 0.001 * len(x), len(x)) for x in autolab_recordings]

@@ -185,6 +185,21 @@ def test_batch_equals_one_by_one(cases):
         np.testing.assert_array_equal(batched.t, single.t)
 
 
+
+def test_batch_with_a_recording_of_more_outputs_than_its_window():
+    """Each recording of a batch has room for min(n + 1, 1024) outputs; one with more (a long helix at a small step)
+    runs again alone, growing: the batch still equals one by one, the long one's end included."""
+    u = np.linspace(0.0, 12 * np.pi, 3000)
+    helix = np.column_stack([np.cos(u), np.sin(u), 0.05 * u])
+    short = helix[:50]
+    ts = [np.linspace(0.0, 3.0, 3000), np.linspace(0.0, 1.0, 50)]
+    delta = 0.01  # the helix is ~38 long: ~3,800 outputs, over its window of 1,024
+    singles = [lfd.spatial_sampling(t, x, delta, include_end=True) for t, x in zip(ts, [helix, short])]
+    assert len(singles[0]) > 3000
+    for single, batched in zip(singles, lfd.spatial_sampling_batch(ts, [helix, short], delta, include_end=True)):
+        for name in ("t", "x", "s"):
+            np.testing.assert_array_equal(getattr(batched, name), getattr(single, name))
+
 def test_autolab_symbol_17_at_one_millimetre(autolab_recordings):
     """delta = 1e-3 m on metre data: the case the authors' Python script gets wrong and their MATLAB gets right."""
     delta = 0.001

@@ -42,8 +42,10 @@ import numpy as np
 
 from lfd.demos import UNIT_TOLERANCE, DemoError, check_orientations, check_samples
 from lfd.sampling.spatial import (
+    _FIRST_CAPACITY,
     _INVALID,
     _OVERFLOW,
+    _address,
     _as_pointer,
     _check_step,
     _distance_sq,
@@ -490,10 +492,10 @@ def pose_spatial_sampling_batch(
             raise DemoError(f"demo '{label}': {x.shape[1]} dimensions, but demo '{labels[0]}' has {n_dims}")
     lengths = np.array([t.shape[0] for t, _, _ in checked], dtype=np.int64)
     placeholder = np.zeros(1)  # where an orientation-only recording's (n, 0) positions point
-    t_addresses = np.array([t.ctypes.data for t, _, _ in checked], dtype=np.intp)
-    x_addresses = np.array([x.ctypes.data if x.size else placeholder.ctypes.data for _, x, _ in checked], dtype=np.intp)
-    q_addresses = np.array([q.ctypes.data for _, _, q in checked], dtype=np.intp)
-    out_offsets = np.concatenate([[0], np.cumsum(lengths + 1)]).astype(np.int64)
+    t_addresses = np.array([_address(t) for t, _, _ in checked], dtype=np.intp)
+    x_addresses = np.array([_address(x if x.size else placeholder) for _, x, _ in checked], dtype=np.intp)
+    q_addresses = np.array([_address(q) for _, _, q in checked], dtype=np.intp)
+    out_offsets = np.concatenate([[0], np.cumsum(np.minimum(lengths + 1, _FIRST_CAPACITY))]).astype(np.int64)
     out_t, out_x, out_q = np.empty(out_offsets[-1]), np.empty((out_offsets[-1], n_dims)), np.empty((out_offsets[-1], 4))
     counts = np.empty(len(checked), dtype=np.int64)
     _pose_batch_kernel(
