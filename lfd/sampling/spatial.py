@@ -140,16 +140,11 @@ def _insertion_fraction(a_dot_seg, a_sq, seg_sq, delta_sq):  # pragma: no cover 
 
 @numba.njit(cache=True, nogil=True)
 def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
-    """:func:`_spatial_sampling_kernel` for three dimensions, the last output held in registers (``c0, c1, c2``)."""
+    """:func:`_spatial_sampling_kernel` for three dimensions once output ``k - 1`` is written (``k >= 1``), the last
+    output held in registers (``c0, c1, c2``)."""
     n_samples = x.shape[0]
-    j, k = max(j, 0), max(k, 0)  # provably non-negative: numba then compiles out the negative-index wrap-around
-    upper_sq = (delta + tolerance) * (delta + tolerance)
-    lower_sq = (delta - tolerance) * (delta - tolerance)
-    delta_sq = delta * delta
-    if k == 0:
-        if not _start(t, x, out_t, out_s, out_x):
-            return _INVALID, j
-        k = 1
+    j, k = max(j, 0), max(k, 1)  # provably in range: numba then compiles out the negative-index wrap-around
+    upper_sq, lower_sq, delta_sq = (delta + tolerance) ** 2, (delta - tolerance) ** 2, delta * delta
     c0, c1, c2 = out_x[k - 1, 0], out_x[k - 1, 1], out_x[k - 1, 2]
     while True:  # segment x[j] -> x[j+1]; sample j + 1 is read and checked once, by the fast path or here
         # DELETION, the common case on dense recordings: one branch a sample (``&``, not ``and``), times checked too
@@ -197,16 +192,11 @@ def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
 
 @numba.njit(cache=True, nogil=True)
 def _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
-    """:func:`_spatial_sampling_kernel` for any number of dimensions, the last output in a small array."""
+    """:func:`_spatial_sampling_kernel` for any number of dimensions once output ``k - 1`` is written, the last output
+    in a small array."""
     n_samples, n_dims = x.shape
-    j, k = max(j, 0), max(k, 0)  # provably non-negative: numba then compiles out the negative-index wrap-around
-    upper_sq = (delta + tolerance) * (delta + tolerance)
-    lower_sq = (delta - tolerance) * (delta - tolerance)
-    delta_sq = delta * delta
-    if k == 0:
-        if not _start(t, x, out_t, out_s, out_x):
-            return _INVALID, j
-        k = 1
+    j, k = max(j, 0), max(k, 1)  # provably in range: numba then compiles out the negative-index wrap-around
+    upper_sq, lower_sq, delta_sq = (delta + tolerance) ** 2, (delta - tolerance) ** 2, delta * delta
     current = np.empty(n_dims)
     for m in range(n_dims):
         current[m] = out_x[k - 1, m]
@@ -262,6 +252,10 @@ def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, k):
     """
     if t.shape[0] != x.shape[0] or x.shape[0] < 2 or x.shape[1] == 0:  # check_samples says which
         return _INVALID, j
+    if k == 0:
+        if not _start(t, x, out_t, out_s, out_x):
+            return _INVALID, j
+        k = 1
     if x.shape[1] == 3:
         return _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k)
     return _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k)
