@@ -78,15 +78,35 @@ EXPORT_PY, RUNNER_PY = "lfd/datasets/lerobot_export.py", "lfd/pipeline/runner.py
 
 MUTANTS = [
     # --- spatial sampling
-    Mutant("ss-drops-last-point", SPATIAL, "            j += 1\n    return k\n",
-           "            j += 1\n    return k - 1 if k > 2 else k\n", SS),
-    Mutant("ss-backward-intersection", SPATIAL, "b = a_dot_u + math.sqrt(disc)", "b = a_dot_u - math.sqrt(disc)", SS),
-    Mutant("ss-insertion-advances-segment", SPATIAL, "            out_t[k] = t[j] + ratio * (t[j + 1] - t[j])\n            k += 1\n",
-           "            out_t[k] = t[j] + ratio * (t[j + 1] - t[j])\n            k += 1\n            j += 1\n", SS),
-    Mutant("ss-time-not-interpolated", SPATIAL, "out_t[k] = t[j] + ratio * (t[j + 1] - t[j])", "out_t[k] = t[j]", SS),
-    Mutant("ss-match-treated-as-deletion", SPATIAL, "elif dist_sq >= lower_sq:", "elif dist_sq >= upper_sq:", SS),
-    Mutant("ss-half-tolerance-band", SPATIAL, "lower_sq = (delta - tolerance) * (delta - tolerance)",
-           "lower_sq = (delta - 0.5 * tolerance) * (delta - 0.5 * tolerance)", SS),  # moves points by < gamma
+    Mutant("ss-drops-last-point", SPATIAL,
+           "    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]",
+           "    count = count - 1 if count > 2 else count\n    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]",
+           SS),
+    Mutant("ss-backward-intersection", SPATIAL, "u = (a_dot_seg + math.sqrt(disc)) / seg_sq",
+           "u = (a_dot_seg - math.sqrt(disc)) / seg_sq", SS),
+    Mutant("ss-one-insertion-a-segment", SPATIAL,
+           "            k += 1\n        if lower_sq <= dist_sq <= upper_sq:  # MATCH: the raw sample is the next output",
+           "            k += 1\n            break\n        if lower_sq <= dist_sq <= upper_sq:  # MATCH: the raw sample is the next output",
+           SS),
+    Mutant("ss-time-not-interpolated", SPATIAL,
+           "            out_x[k, 0], out_x[k, 1], out_x[k, 2] = c0, c1, c2\n            out_t[k] = t[j] + u * (t[j + 1] - t[j])",
+           "            out_x[k, 0], out_x[k, 1], out_x[k, 2] = c0, c1, c2\n            out_t[k] = t[j]", SS),
+    Mutant("ss-match-treated-as-deletion", SPATIAL,
+           "        if lower_sq <= dist_sq <= upper_sq:  # MATCH: the raw sample is the next output",
+           "        if lower_sq <= dist_sq < lower_sq:  # MATCH: the raw sample is the next output", SS),
+    Mutant("ss-half-tolerance-band", SPATIAL,
+           "    n_samples = x.shape[0]\n    j, k = max(j, 0), max(k, 1)  # provably in range: numba then compiles out the "
+           "negative-index wrap-around\n    upper_sq, lower_sq, delta_sq = (delta + tolerance) ** 2, (delta - tolerance) ** 2",
+           "    n_samples = x.shape[0]\n    j, k = max(j, 0), max(k, 1)  # provably in range: numba then compiles out the "
+           "negative-index wrap-around\n    upper_sq, lower_sq, delta_sq = (delta + tolerance) ** 2, (delta - 0.5 * tolerance) ** 2",
+           SS),  # moves points by < gamma
+    # the n-D form (any dimension but 3): the same bug in it, caught by comparing it with the 3-D form
+    Mutant("ss-nd-time-not-interpolated", SPATIAL,
+           "            out_t[k] = t[j] + u * (t[j + 1] - t[j])\n            out_s[k] = k * delta\n            k += 1\n"
+           "        if lower_sq <= dist_sq <= upper_sq:  # MATCH\n",
+           "            out_t[k] = t[j]\n            out_s[k] = k * delta\n            k += 1\n"
+           "        if lower_sq <= dist_sq <= upper_sq:  # MATCH\n",
+           ("tests/test_spatial_sampling.py::test_a_constant_extra_coordinate_changes_nothing",)),
     # --- optimal delta
     Mutant("delta-never-refines", DELTA_PY, "    for _ in range(max_bisections):", "    for _ in range(0):", DELTA),
     Mutant("delta-progression-by-4", DELTA_PY, "candidate = good * 2.0", "candidate = good * 4.0", DELTA),
@@ -139,10 +159,10 @@ MUTANTS = [
            "return origin * ib - (gap / v) ** 2 * ratio, ib", CPAB),
     Mutant("cpab-zero-boundary-at-one-wrong", CPAB_PY, "last[-2:] = (1.0, 1.0)", "last[-2:] = (0.0, 1.0)", CPAB),
     # --- LeRobot export
-    Mutant("export-last-action-previous", EXPORT_PY, "return np.concatenate([demo.x[1:], demo.x[-1:]])",
-           "return np.concatenate([demo.x[1:], demo.x[-2:-1]])", (f"{EXPORT[0]}::{FRAMES}[position]",)),
-    Mutant("export-velocity-second-order-ends", EXPORT_PY, "return np.gradient(demo.x, demo.t, axis=0)",
-           "return np.gradient(demo.x, demo.t, axis=0, edge_order=2)", (f"{EXPORT[0]}::{FRAMES}[velocity]",)),
+    Mutant("export-last-action-previous", EXPORT_PY, "np.concatenate([state[1:], state[-1:]])",
+           "np.concatenate([state[1:], state[-2:-1]])", (f"{EXPORT[0]}::{FRAMES}[position]",)),
+    Mutant("export-velocity-second-order-ends", EXPORT_PY, "np.gradient(\n        state, demo.t, axis=0)",
+           "np.gradient(\n        state, demo.t, axis=0, edge_order=2)", (f"{EXPORT[0]}::{FRAMES}[velocity]",)),
     Mutant("export-drops-last-frame", EXPORT_PY, "                for i in range(demo.n_samples):",
            "                for i in range(demo.n_samples - 1):", (f"{EXPORT[0]}::{FRAMES}[position]",)),
     # --- runner
