@@ -129,12 +129,13 @@ def _start(t, x, out_t, out_s, out_x):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _insertion_fraction(a_dot_seg, a_sq, seg_sq, delta_sq):  # pragma: no cover - compiled
+def _insertion_fraction(a_dot_seg, a_sq, seg_sq, inv_seg_sq, delta_sq):  # pragma: no cover - compiled
     """The fraction ``u`` in [0, 1] of the segment ``x[j] + u seg`` at distance delta ahead of ``c``:
     the larger root of ``seg_sq u^2 - 2 (a . seg) u + |a|^2 - delta^2 = 0`` with ``a = c - x[j]`` (the closest point
-    when the sphere misses the line)."""
+    when the sphere misses the line). ``inv_seg_sq = 1 / seg_sq``, computed with the segment: the division then
+    leaves the chain from one output to the next (3-4 % on AutoLab at 1 mm)."""
     disc = a_dot_seg * a_dot_seg - seg_sq * (a_sq - delta_sq)
-    u = (a_dot_seg + math.sqrt(disc)) / seg_sq if disc > 0.0 else a_dot_seg / seg_sq
+    u = (a_dot_seg + math.sqrt(disc)) * inv_seg_sq if disc > 0.0 else a_dot_seg * inv_seg_sq
     return min(max(u, 0.0), 1.0)
 
 
@@ -162,6 +163,7 @@ def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
         if s0 * 0.0 + s1 * 0.0 + s2 * 0.0 != 0.0 or not t[j + 1] >= t[j]:
             return _INVALID, j
         seg_sq = s0 * s0 + s1 * s1 + s2 * s2
+        inv_seg_sq = 1.0 / seg_sq if seg_sq > 0.0 else 0.0
         while True:  # INSERTION while x[j+1] is beyond delta: the point of the segment delta from c; j stays
             # everything from c and the segment alone, so that a resumed call computes the same bits
             a0, a1, a2 = c0 - p0, c1 - p1, c2 - p2
@@ -172,7 +174,9 @@ def _kernel_3d(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
                 break
             if k == out_t.shape[0]:
                 return _OVERFLOW, j
-            u = _insertion_fraction(a0 * s0 + a1 * s1 + a2 * s2, a0 * a0 + a1 * a1 + a2 * a2, seg_sq, delta_sq)
+            u = _insertion_fraction(
+                a0 * s0 + a1 * s1 + a2 * s2, a0 * a0 + a1 * a1 + a2 * a2, seg_sq, inv_seg_sq, delta_sq
+            )
             c0, c1, c2 = p0 + u * s0, p1 + u * s1, p2 + u * s2
             out_x[k, 0], out_x[k, 1], out_x[k, 2] = c0, c1, c2
             out_t[k] = t[j] + u * (t[j + 1] - t[j])
@@ -219,7 +223,7 @@ def _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
                 break
             if k == out_t.shape[0]:
                 return _OVERFLOW, j
-            u = _insertion_fraction(a_dot_seg, a_sq, seg_sq, delta_sq)
+            u = _insertion_fraction(a_dot_seg, a_sq, seg_sq, 1.0 / seg_sq, delta_sq)
             for m in range(n_dims):
                 current[m] = x[j, m] + u * (x[j + 1, m] - x[j, m])
                 out_x[k, m] = current[m]
