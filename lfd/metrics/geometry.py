@@ -1,4 +1,5 @@
-"""Geometric distances between two sampled curves: Hausdorff distance and DTW score (SPEC §5).
+"""Geometric distances between two sampled curves: Hausdorff distance and DTW score (SPEC §5), and the rotation
+angle between unit quaternions that the pose forms of both (and pose spatial sampling) use.
 
 References
 ----------
@@ -6,6 +7,8 @@ Müller, M. (2007). Dynamic Time Warping. In *Information Retrieval for Music an
 """
 
 from __future__ import annotations
+
+import math
 
 import numba
 import numpy as np
@@ -70,13 +73,16 @@ def dtw_score(a: np.ndarray, b: np.ndarray, root: bool = False) -> float:
         (n_a, n_b) matrix: 0.8 GB for two 10k-sample recordings).
     """
     a, b = _pair(a, b, "dtw_score")
-    squared = float(_dtw_score(a, b))
+    squared = float(_dtw_score(a, b, None, None, 0.0))
     return float(np.sqrt(squared)) if root else squared
 
 
 @numba.njit(cache=True, nogil=True)
-def _dtw_score(a, b):  # pragma: no cover - compiled
-    """Accumulated squared cost of the optimal path, row by row over ``a`` with two rows of length n_b + 1."""
+def _dtw_score(a, b, q_a, q_b, lam):  # pragma: no cover - compiled
+    """Accumulated squared cost of the optimal path, row by row over ``a`` with two rows of length n_b + 1. The cost of
+    a pair is ``|a_i - b_j|^2``, plus ``(lam * angle(q_a_i, q_b_j))^2`` when orientations are given (the pose distance
+    squared, :func:`lfd.metrics.pose_dtw_score`). ``q_a = q_b = None`` compiles a form without the angle term (numba
+    prunes the branch), as fast as a position-only recursion."""
     n_b, n_dims = b.shape[0], b.shape[1]
     previous = np.full(n_b + 1, np.inf)
     previous[0] = 0.0
@@ -88,6 +94,23 @@ def _dtw_score(a, b):  # pragma: no cover - compiled
             for k in range(n_dims):
                 diff = a[i, k] - b[j, k]
                 cost += diff * diff
+            if q_a is not None:
+                turn = lam * _angle(q_a, i, q_b, j)
+                cost += turn * turn
             current[j + 1] = cost + min(previous[j + 1], current[j], previous[j])
         previous, current = current, previous
     return previous[n_b]
+
+
+@numba.njit(cache=True, nogil=True)
+def _angle(a, i, b, k):  # pragma: no cover - compiled
+    """Rotation angle between unit quaternions ``a[i]`` and ``b[k]`` (rows of (n, 4) arrays, indexed in place:
+    a row view would cost a reference count per sample): ``4 asin(|a - s b| / 2)``, ``s = sign <a, b>``."""
+    a0, a1, a2, a3 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
+    b0, b1, b2, b3 = b[k, 0], b[k, 1], b[k, 2], b[k, 3]
+    if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
+        b0, b1, b2, b3 = -b0, -b1, -b2, -b3
+    half_chord = 0.5 * math.sqrt((a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2)
+    if half_chord > 1.0:  # rounding; NaN stays NaN
+        half_chord = 1.0
+    return 4.0 * math.asin(half_chord)

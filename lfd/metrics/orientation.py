@@ -14,13 +14,10 @@ Müller, M. (2007). Dynamic Time Warping. In *Information Retrieval for Music an
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
 
-from lfd.metrics.geometry import _pair
-from lfd.sampling.pose import _angle
+from lfd.metrics.geometry import _angle, _dtw_score, _pair
 
 __all__ = ["angular_hausdorff", "orientation_metrics", "pose_dtw_score"]
 
@@ -94,28 +91,7 @@ def pose_dtw_score(
     for x, q, name in ((x_a, a, "a"), (x_b, b, "b")):
         if x.shape[0] != q.shape[0]:
             raise ValueError(f"pose_dtw_score: path {name} has {x.shape[0]} positions but {q.shape[0]} orientations")
-    return float(_pose_dtw(np.ascontiguousarray(x_a), a, np.ascontiguousarray(x_b), b, float(lam)))
-
-
-@numba.njit(cache=True, nogil=True)
-def _pose_dtw(x_a, q_a, x_b, q_b, lam):  # pragma: no cover - compiled
-    """The DTW recursion of :func:`lfd.metrics.geometry._dtw_score` with the squared pose distance as the cost."""
-    n_b, n_dims = x_b.shape[0], x_b.shape[1]
-    previous = np.full(n_b + 1, np.inf)
-    previous[0] = 0.0
-    current = np.empty(n_b + 1)
-    for i in range(x_a.shape[0]):
-        current[0] = np.inf
-        for j in range(n_b):
-            cost = 0.0
-            for k in range(n_dims):
-                diff = x_a[i, k] - x_b[j, k]
-                cost += diff * diff
-            turn = lam * _angle(q_a, i, q_b, j)
-            cost += turn * turn
-            current[j + 1] = cost + min(previous[j + 1], current[j], previous[j])
-        previous, current = current, previous
-    return previous[n_b]
+    return float(_dtw_score(np.ascontiguousarray(x_a), np.ascontiguousarray(x_b), a, b, float(lam)))
 
 
 @numba.njit(cache=True, nogil=True)

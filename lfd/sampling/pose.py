@@ -41,6 +41,7 @@ import numba
 import numpy as np
 
 from lfd.demos import UNIT_TOLERANCE, DemoError, check_orientations, check_samples
+from lfd.metrics.geometry import _angle
 from lfd.sampling.spatial import (
     _FIRST_CAPACITY,
     _INVALID,
@@ -145,20 +146,6 @@ def pose_arc_length(x: np.ndarray | None, q: np.ndarray, lam: float) -> np.ndarr
     """
     steps = pose_distance(None if x is None else x[1:], q[1:], None if x is None else x[:-1], q[:-1], lam)
     return np.concatenate([[0.0], np.cumsum(steps)])
-
-
-@numba.njit(cache=True, nogil=True)
-def _angle(a, i, b, k):  # pragma: no cover - compiled
-    """Rotation angle between unit quaternions ``a[i]`` and ``b[k]`` (rows of (n, 4) arrays, indexed in place:
-    a row view would cost a reference count per sample): ``4 asin(|a - s b| / 2)``, ``s = sign <a, b>``."""
-    a0, a1, a2, a3 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
-    b0, b1, b2, b3 = b[k, 0], b[k, 1], b[k, 2], b[k, 3]
-    if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
-        b0, b1, b2, b3 = -b0, -b1, -b2, -b3
-    half_chord = 0.5 * math.sqrt((a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2)
-    if half_chord > 1.0:  # rounding; NaN stays NaN
-        half_chord = 1.0
-    return 4.0 * math.asin(half_chord)
 
 
 @numba.njit(cache=True, nogil=True)
