@@ -92,9 +92,10 @@ _FIRST_CAPACITY = 1024  # outputs the single-recording form has room for before 
 def _not_finite(t, x, i):  # pragma: no cover - compiled
     """Whether ``t[i]`` or a value of ``x[i]`` is NaN or infinite (``v * 0`` is NaN exactly then).
 
-    The kernels ask it once per sample where they leave their fast path (DELETION); there a finite distance from the
-    last output proves the position finite, and the times between a finite first and last time that never decrease
-    (the kernels compare every ``t[j + 1] >= t[j]`` themselves, inline) are finite.
+    :func:`_start` asks it of the first and the last sample, the n-D form of each sample where it leaves its fast path
+    (DELETION; the 3-D form makes the same test on the step it holds in registers). In the fast path a finite
+    distance from the last output proves the position finite, and the times between a finite first and last time
+    that never decrease (the kernels compare every ``t[j + 1] >= t[j]`` themselves, inline) are finite.
     """
     poison = t[i] * 0.0
     for m in range(x.shape[1]):
