@@ -64,7 +64,7 @@ def per_output_on_a_line(repeats: int) -> None:
         x = np.zeros((n, 3))
         x[:, 0] = np.cumsum(steps)
         t = np.arange(n) * 1e-3
-        buffers = np.empty(n + 1), np.empty(n + 1), np.empty((n + 1, 3))
+        buffers = np.empty(2 * (n + 1)), np.empty((n + 1, 3))  # room for n + 1 outputs' t and s, and their x
         times, counts = [], []
         for delta in (1e3, 1e-3):
             counts.append(_spatial_sampling_kernel(t, x, delta, delta * 1e-3, *buffers, 0, 0)[0])
@@ -99,7 +99,7 @@ def main() -> None:
         compiled_time = best_time(lambda: [lfd.spatial_sampling(t, x, delta, tolerance) for t, x in zip(ts, xs)],
                                   args.repeats)
         batch_one = best_time(lambda: lfd.spatial_sampling_batch(ts, xs, delta, tolerance), args.repeats)
-        buffers = [(np.empty(len(x) + 1), np.empty(len(x) + 1), np.empty((len(x) + 1, 3))) for x in xs]
+        buffers = [(np.empty(2 * (len(x) + 1)), np.empty((len(x) + 1, 3))) for x in xs]
         floor_time, ss_time, pass_time = side_by_side(
             [
                 lambda: [(t.sum(), x.sum()) for t, x in zip(ts, xs)],
@@ -124,7 +124,7 @@ def main() -> None:
         )
         print(
             f"  of which the compiled pass (checks and {n_out} outputs, buffers given) {pass_time * 1e6:.1f} us = "
-            f"{pass_time / floor_time:.2f}x the floor; the Python call around it (array checks, 3 buffers, 3 views, "
+            f"{pass_time / floor_time:.2f}x the floor; the Python call around it (array checks, 2 buffers, 3 views, "
             f"the result) {(ss_time - pass_time) / len(xs) * 1e6:.1f} us per recording"
         )
         passes[delta] = pass_time, n_out

@@ -79,8 +79,8 @@ EXPORT_PY, RUNNER_PY = "lfd/datasets/lerobot_export.py", "lfd/pipeline/runner.py
 MUTANTS = [
     # --- spatial sampling
     Mutant("ss-drops-last-point", SPATIAL,
-           "    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]",
-           "    count = count - 1 if count > 2 else count\n    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]",
+           "    return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)",
+           "    count = count - 1 if count > 2 else count\n    return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)",
            SS),
     Mutant("ss-backward-intersection", SPATIAL, "u = (a_dot_seg + math.sqrt(disc)) * inv_seg_sq",
            "u = (a_dot_seg - math.sqrt(disc)) * inv_seg_sq", SS),

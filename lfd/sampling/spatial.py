@@ -14,8 +14,9 @@ Replaying the same path with another timing law, pauses included, gives the same
 
 The kernel is compiled with numba and reads the data once: it checks every sample in the same pass (finite values,
 non-decreasing times; a problem returns a code, and :func:`lfd.demos.check_samples` writes the message that names the
-demo), writes ``t``, ``s`` and ``x`` into buffers allocated once (room for ``min(n + 1, 1024)`` points, doubled and
-resumed when full), and returns views of them. Three dimensions, the robot's case, run a form that keeps the last
+demo), writes ``x`` into one buffer and ``t`` then ``s`` into another, allocated once (room for ``min(n + 1, 1024)``
+points, doubled and resumed when full), and returns views of them. The single call keeps the GIL (releasing it costs
+0.6 us, 3 % of a recording); threads are the batch's. Three dimensions, the robot's case, run a form that keeps the last
 output in registers; other dimensions a form that keeps it in an array (the same arithmetic in the same order, so the
 same bits). :func:`spatial_sampling_batch` runs many ragged demonstrations in one parallel call. Pose paths
 (orientation, or position and orientation) are sampled by :mod:`lfd.sampling.pose` with the same checks.
@@ -86,6 +87,7 @@ def default_tolerance(delta: float) -> float:
 _INVALID = -2  # a kernel's count for a recording that fails validation (the message comes from check_samples)
 _OVERFLOW = -1  # a kernel's count when its output arrays are full
 _FIRST_CAPACITY = 1024  # outputs the single-recording form has room for before its first doubling
+_FLOAT64 = np.dtype(np.float64)
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -244,9 +246,11 @@ def _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no
     return k, j
 
 
-@numba.njit(cache=True, nogil=True)
-def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, k):  # pragma: no cover - compiled
-    """One pass of Algorithm 1 that also checks every sample, writing into ``out_t`` / ``out_s`` / ``out_x``.
+@numba.njit(cache=True)  # keeps the GIL: releasing it costs 0.6 us a call (3 % of a recording); threads: the batch
+def _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, j, k):  # pragma: no cover - compiled
+    """One pass of Algorithm 1 that also checks every sample, writing the outputs' x into ``out_x`` (room for
+    ``capacity`` rows) and their t then their s into ``out_ts`` (``2 capacity`` values, one allocation for both:
+    :func:`_outputs`).
 
     It starts at segment ``j`` with ``k`` outputs already written (``k = 0``: from the first sample) and returns the
     number of outputs and ``j``; when the arrays are full it returns :data:`_OVERFLOW` and the segment to resume from
@@ -255,6 +259,8 @@ def _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, k):
     dimensions run a form with the point in registers (1.3x faster on AutoLab); the two forms compute the same bits
     (tested: a constant fourth coordinate changes nothing).
     """
+    capacity = out_x.shape[0]
+    out_t, out_s = out_ts[:capacity], out_ts[capacity : 2 * capacity]
     if t.shape[0] != x.shape[0] or x.shape[0] < 2 or x.shape[1] == 0:  # check_samples says which
         return _INVALID, j
     if k == 0:
@@ -297,7 +303,7 @@ def _address(array):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, parallel=True)
 def _batch_kernel(  # pragma: no cover - compiled
-    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_s, out_x, counts
+    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_ts, out_x, counts
 ):
     # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no packing copy.
     # ``counts`` comes in as zeros, the start state (j, k) of each recording: a literal 0 there lets LLVM specialize
@@ -305,10 +311,10 @@ def _batch_kernel(  # pragma: no cover - compiled
     for i in numba.prange(lengths.shape[0]):
         t = numba.carray(_as_pointer(t_addresses[i]), (lengths[i],))
         x = numba.carray(_as_pointer(x_addresses[i]), (lengths[i], n_dims))
-        window = slice(out_offsets[i], out_offsets[i + 1])
         start = counts[i]
+        first, end = out_offsets[i], out_offsets[i + 1]
         counts[i] = _spatial_sampling_kernel(
-            t, x, delta, tolerance, out_t[window], out_s[window], out_x[window], start, start
+            t, x, delta, tolerance, out_ts[2 * first : 2 * end], out_x[first:end], start, start
         )[0]
 
 
@@ -317,22 +323,47 @@ def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
         delta = float(delta)
     except (TypeError, ValueError):
         raise ValueError(f"delta must be a positive number, got {delta!r}") from None
+    tolerance = default_tolerance(delta) if tolerance is None else float(tolerance)
+    if 0.0 <= tolerance < delta < math.inf:  # the common case in one test (NaN fails every comparison)
+        return delta, tolerance
     if not math.isfinite(delta) or delta <= 0.0:
         raise ValueError(f"delta must be positive and finite, got {delta!r}")
-    tolerance = default_tolerance(delta) if tolerance is None else float(tolerance)
-    if not math.isfinite(tolerance) or tolerance < 0.0 or tolerance >= delta:
-        raise ValueError(f"tolerance must be in [0, delta) = [0, {delta:g}), got {tolerance!r}")
-    return delta, tolerance
+    raise ValueError(f"tolerance must be in [0, delta) = [0, {delta:g}), got {tolerance!r}")
 
 
-def _finish(t, x, out_t, out_s, out_x, count, delta, tolerance, include_end, label) -> SpatialSamples:
+def _outputs(out_ts, out_x, count):
+    """The first ``count`` outputs' t, s and x in a kernel's buffers (views)."""
+    capacity = out_x.shape[0]
+    return out_ts[:count], out_ts[capacity : capacity + count], out_x[:count]
+
+
+def _grown(out_ts, out_x):
+    """A kernel's buffers with twice the room, the outputs they hold in place."""
+    capacity = out_x.shape[0]
+    grown = np.empty(4 * capacity), np.empty((2 * capacity, out_x.shape[1]))
+    for new, old in zip(_outputs(*grown, capacity), _outputs(out_ts, out_x, capacity), strict=True):
+        new[:] = old
+    return grown
+
+
+def _finish(t, x, out_ts, out_x, count, j, delta, tolerance, include_end, label) -> SpatialSamples:
+    """The rest of :func:`spatial_sampling` after a first pass returned ``count`` and ``j``: the buffers doubled and
+    the kernel resumed while they are full, the message of :func:`check_samples` for a bad sample, the error for a
+    path shorter than delta, the end point."""
+    while count == _OVERFLOW:  # resumed at segment j after the outputs so far
+        filled = out_x.shape[0]
+        out_ts, out_x = _grown(out_ts, out_x)
+        count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, j, filled)
+    if count == _INVALID:
+        check_samples(t, x, label)  # raises the message for what the kernel found
+        raise RuntimeError(f"demo '{label}': the kernel refused a sample check_samples accepts; please report this")  # pragma: no cover
     if count < 2:
         raise DemoError(
             f"demo '{label}': the path ({_polyline_length(x):.6g} long, farthest point "
             f"{np.linalg.norm(x - x[0], axis=1).max():.6g} from the start) is shorter than delta = {delta:g}; "
             "spatial sampling would return the start point alone"
         )
-    out_t, out_s, out_x = out_t[:count], out_s[:count], out_x[:count]  # views of the buffers the kernel filled
+    out_t, out_s, out_x = _outputs(out_ts, out_x, count)
     if include_end:
         last = float(np.linalg.norm(x[-1] - out_x[-1]))
         if last > tolerance:
@@ -340,24 +371,6 @@ def _finish(t, x, out_t, out_s, out_x, count, delta, tolerance, include_end, lab
             out_x = np.vstack([out_x, x[-1]])
             out_s = np.append(out_s, out_s[-1] + last)
     return SpatialSamples(out_t, out_x, out_s, delta)
-
-
-def _run(t, x, delta, tolerance, label):
-    """The kernel on one recording, from room for ``min(n_samples + 1, 1024)`` outputs, doubled (and the kernel
-    resumed) while they do not fit; a bad sample raises :func:`check_samples`' message naming ``label``. Returns the
-    count and the output arrays ``t``, ``s``, ``x``."""
-    n_samples, n_dims = x.shape
-    capacity = n_samples + 1 if n_samples < _FIRST_CAPACITY else _FIRST_CAPACITY
-    out_t, out_s, out_x = np.empty(capacity), np.empty(capacity), np.empty((capacity, n_dims))
-    count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, 0, 0)
-    while count == _OVERFLOW:
-        out_t, out_s, out_x = (np.concatenate([out, np.empty_like(out)]) for out in (out_t, out_s, out_x))
-        count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_t, out_s, out_x, j, capacity)
-        capacity *= 2
-    if count == _INVALID:
-        check_samples(t, x, label)  # raises the message for what the kernel found
-        raise RuntimeError(f"demo '{label}': the kernel refused a sample check_samples accepts; please report this")  # pragma: no cover
-    return count, out_t, out_s, out_x
 
 
 def spatial_sampling(
@@ -397,12 +410,19 @@ def spatial_sampling(
     ValueError
         ``delta`` not positive and finite, or ``tolerance`` outside ``[0, delta)``.
     """
+    # The common case runs here, inline (a helper call costs 1 us): the Python around the compiled pass is a fifth of
+    # SS's time at 1 mm
     delta, tolerance = _check_step(delta, tolerance)
-    t, x = np.ascontiguousarray(t, dtype=np.float64), np.ascontiguousarray(x, dtype=np.float64)
+    t, x = np.ascontiguousarray(t, _FLOAT64), np.ascontiguousarray(x, _FLOAT64)  # (a dtype, not np.float64: 0.1 us)
     if t.ndim != 1 or x.ndim != 2:  # a 1-D x is one column; check_samples refuses the other shapes
         t, x = check_samples(t, x, label, scan=False)
-    count, out_t, out_s, out_x = _run(t, x, delta, tolerance, label)  # the kernel checks lengths and values
-    return _finish(t, x, out_t, out_s, out_x, count, delta, tolerance, include_end, label)
+    n_samples = x.shape[0]
+    capacity = n_samples + 1 if n_samples < _FIRST_CAPACITY else _FIRST_CAPACITY
+    out_ts, out_x = np.empty(2 * capacity), np.empty((capacity, x.shape[1]))
+    count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, 0, 0)  # checks lengths and values
+    if count < 2 or include_end:  # full buffers, a bad sample, a path shorter than delta, the end point
+        return _finish(t, x, out_ts, out_x, count, j, delta, tolerance, include_end, label)
+    return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)
 
 
 def spatial_sampling_batch(
@@ -451,20 +471,21 @@ def spatial_sampling_batch(
     t_addresses = np.array([_address(t) for t, _ in checked], dtype=np.intp)
     x_addresses = np.array([_address(x) for _, x in checked], dtype=np.intp)
     out_offsets = np.concatenate([[0], np.cumsum(np.minimum(lengths + 1, _FIRST_CAPACITY))]).astype(np.int64)
-    out_t, out_s = np.empty(out_offsets[-1]), np.empty(out_offsets[-1])
-    out_x = np.empty((out_offsets[-1], n_dims))
+    out_ts, out_x = np.empty(2 * out_offsets[-1]), np.empty((out_offsets[-1], n_dims))
     counts = np.zeros(len(checked), dtype=np.int64)
     _batch_kernel(
-        t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_t, out_s, out_x, counts
+        t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_ts, out_x, counts
     )
     results = []
     for i, (t, x) in enumerate(checked):
         count = int(counts[i])
-        window = slice(out_offsets[i], out_offsets[i] + max(count, 0))
-        demo = out_t[window].copy(), out_s[window].copy(), out_x[window].copy()  # the batch's buffers are not kept
-        if count < 0:  # a bad sample (raises its message), or more outputs than samples (runs alone, growing)
-            count, *demo = _run(t, x, delta, tolerance, labels[i])
-        results.append(_finish(t, x, *demo, count, delta, tolerance, include_end, labels[i]))
+        if count < 0:  # a bad sample (raises its message), or more outputs than its window (runs alone, growing)
+            results.append(spatial_sampling(t, x, delta, tolerance, include_end, labels[i]))
+            continue
+        first, end = out_offsets[i], out_offsets[i + 1]
+        out_t, out_s, out_x_i = _outputs(out_ts[2 * first : 2 * end], out_x[first:end], count)
+        compact = np.concatenate([out_t, out_s]), out_x_i.copy()  # buffers with room for count: the batch's go
+        results.append(_finish(t, x, *compact, count, 0, delta, tolerance, include_end, labels[i]))
     return results
 
 
