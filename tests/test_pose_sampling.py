@@ -30,9 +30,11 @@ def pose_d(x1, q1, x2, q2, lam):
 
 
 @st.composite
-def pose_paths(draw, max_vertices: int = 16, positions: bool = True):
+def pose_paths(draw, max_vertices: int = 16, positions: bool = True, under_a_quarter_turn: bool = False):
     """A pose polyline: times strictly increasing, positions (n, 3) or None, unit quaternions of random sign, a length
-    scale, and a step that leaves the start ball."""
+    scale, and a step that leaves the start ball; ``under_a_quarter_turn``: a step that weighs less than pi / 2 of
+    rotation (``delta < lam pi / 2``), where ``d`` is convex along every segment that SS deletes or matches (see
+    lfd.sampling.pose)."""
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     n = draw(st.integers(2, max_vertices))
     x = np.cumsum(rng.normal(0.0, draw(st.sampled_from([0.01, 0.3])), (n, 3)), axis=0) if positions else None
@@ -48,6 +50,8 @@ def pose_paths(draw, max_vertices: int = 16, positions: bool = True):
         q[-1] = (Rotation.from_rotvec([0.0, 0.0, 1.0]) * Rotation.from_quat(q[-1])).as_quat()
         reach = (pose_d(x, q, x[:1], q[:1], lam) if positions else angle(q, q[:1])).max()
     delta = draw(st.floats(0.02, 0.9)) * reach * (1 + np.sqrt(2) * 1e-7)
+    if under_a_quarter_turn:
+        delta = min(delta, 0.99 * lam * np.pi / 2)
     t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.1, 2.0, n - 1))])
     return t, x, q, lam, delta
 
@@ -65,12 +69,13 @@ def on_segments(out, t, x, q):
     return x[j] + u * (x[j + 1] - x[j]), expected_q
 
 
-def replay(t, x, q, rng):
-    """The same pose path under another timing law: extra samples on the segments (positions lerp, orientations
-    scipy's Slerp, one shared fraction), pauses on the vertices, new times and random quaternion signs."""
+def replay(t, x, q, rng, extra_samples: bool = True):
+    """The same pose path under another timing law: pauses on the vertices, new times and random quaternion signs,
+    and with ``extra_samples`` samples added on the segments (positions lerp, orientations scipy's Slerp, one shared
+    fraction)."""
     times, points, quats = [t[0]], [x[0]], [q[0]]
     for i in range(len(t) - 1):
-        for u in np.sort(rng.uniform(0, 1, rng.integers(0, 4))):
+        for u in np.sort(rng.uniform(0, 1, rng.integers(0, 4) if extra_samples else 0)):
             times.append(t[i] + u * (t[i + 1] - t[i]))
             points.append(x[i] + u * (x[i + 1] - x[i]))
             quats.append(Slerp(t[i : i + 2], Rotation.from_quat(q[i : i + 2]))(times[-1]).as_quat())
@@ -139,6 +144,22 @@ def test_one_geodesic_segment_gives_the_closed_form(lam, length_over_delta):
 @PROPERTY
 @given(pose_paths(), st.integers(0, 2**32 - 1))
 def test_output_ignores_pauses_and_the_timing_law(case, seed):
+    """The same samples with pauses, new times and flipped signs: the same output, for any step."""
+    t, x, q, lam, delta = case
+    replay_t, replay_x, replay_q = replay(t, x, q, np.random.default_rng(seed), extra_samples=False)
+    base = lfd.pose_spatial_sampling(t, x, q, delta, lam, tolerance=0.0)
+    other = lfd.pose_spatial_sampling(replay_t, replay_x, replay_q, delta, lam, tolerance=0.0)
+    assert len(other) == len(base)
+    np.testing.assert_allclose(other.x, base.x, atol=1e-9 * (1 + np.abs(x).max()))
+    assert angle(other.q, base.q).max() < 1e-8
+
+
+@PROPERTY
+@given(pose_paths(under_a_quarter_turn=True), st.integers(0, 2**32 - 1))
+def test_output_ignores_samples_added_on_the_segments(case, seed):
+    """The same path with extra samples on its segments as well: the same output while a step weighs less than a
+    quarter turn (beyond it a segment can pass farther than delta from the last output between two samples within
+    delta, which SS, deciding on samples, does not see: lfd.sampling.pose)."""
     t, x, q, lam, delta = case
     replay_t, replay_x, replay_q = replay(t, x, q, np.random.default_rng(seed))
     base = lfd.pose_spatial_sampling(t, x, q, delta, lam, tolerance=0.0)
@@ -146,6 +167,22 @@ def test_output_ignores_pauses_and_the_timing_law(case, seed):
     assert len(other) == len(base)
     np.testing.assert_allclose(other.x, base.x, atol=1e-9 * (1 + np.abs(x).max()))
     assert angle(other.q, base.q).max() < 1e-8
+
+
+def test_beyond_a_quarter_turn_a_sample_added_on_a_segment_can_change_the_output():
+    """The other side of the limit above, in closed form: orientation only, turns about z of 0, 170, 190 and 178
+    degrees, delta = 175 degrees. The segment 170 -> 190 passes through the half turn (180 degrees from the start)
+    between two samples 170 degrees from it. SS deletes both and emits at 185 degrees, on the last segment; with a
+    sample added at 180 degrees it emits at 175 degrees, the first point of the path at delta."""
+    def turns(degrees):
+        return Rotation.from_rotvec(np.radians(degrees)[:, None] * [0.0, 0.0, 1.0]).as_quat()
+
+    delta = np.radians(175.0)
+    base = lfd.pose_spatial_sampling([0.0, 1.0, 2.0, 3.0], None, turns([0, 170, 190, 178]), delta, tolerance=0.0)
+    denser = lfd.pose_spatial_sampling([0.0, 1.0, 1.5, 2.0, 3.0], None, turns([0, 170, 180, 190, 178]), delta, tolerance=0.0)
+    assert len(base) == len(denser) == 2
+    assert angle(base.q[1], turns([185])[0]) < 1e-9
+    assert angle(denser.q[1], turns([175])[0]) < 1e-9
 
 
 @PROPERTY

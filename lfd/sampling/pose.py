@@ -23,6 +23,16 @@ cases read:
 * MATCH, ``|d(c, P(1)) - delta| <= tolerance``: emit the sample ``j + 1``; ``j += 1``.
 * DELETION, ``d(c, P(1)) < delta - tolerance``: skip the sample; ``j += 1``. Pauses vanish here.
 
+Like Algorithm 1, SS decides on samples. Replaying a recording with pauses, new times or other quaternion signs gives
+the same output for any step. Samples added on its segments (the same path, sampled more densely) change nothing while
+a step weighs less than a quarter turn, ``delta + tolerance < lam pi / 2`` (``< pi / 2`` rad without positions): a
+segment that SS deletes or matches has both ends within ``delta + tolerance`` of ``c``, and then its slerp stays in the
+hemisphere of ``c``, where the angle to ``c`` is convex along a geodesic; so is ``d``, and no point of the segment lies
+farther from ``c`` than its ends (the insertion's root is likewise the only one). Beyond a quarter turn a segment whose
+slerp passes near the half turn from ``c`` can lie farther than ``delta`` from ``c`` between two samples within it; SS
+does not see that, and its output depends on where the recording has samples (tested on both sides in
+tests/test_pose_sampling.py). Positions alone have no such limit: their distance is convex along any segment.
+
 Outputs are ``delta +- tolerance`` apart in ``d``, lie on the segment geodesics, and ``s_k = k delta``. Output
 quaternions are sign-continuous: the first has its first non-zero component of ``(w, x, y, z)`` positive, each next
 one lies on the hemisphere of the one before.
