@@ -71,7 +71,13 @@ FRAMES = "test_every_frame_of_the_export_is_what_was_written"
 RUNNER = ("tests/test_stage_failures.py::test_a_failing_stage_is_recorded_in_its_row_and_the_run_goes_on[align-1]",
           "tests/test_stage_failures.py")
 
+POSE_SS = ("tests/test_pose_sampling.py::test_points_are_delta_apart_in_the_pose_distance",
+           "tests/test_pose_sampling.py::test_one_geodesic_segment_gives_the_closed_form",
+           "tests/test_pose_sampling.py::test_a_sample_within_the_tolerance_of_delta_is_emitted_as_recorded",
+           "tests/test_pose_sampling.py")
+
 SPATIAL, DELTA_PY, RESAMPLE = "lfd/sampling/spatial.py", "lfd/sampling/delta.py", "lfd/sampling/resample.py"
+POSE_PY = "lfd/sampling/pose.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
 EXPORT_PY, RUNNER_PY = "lfd/datasets/lerobot_export.py", "lfd/pipeline/runner.py"
@@ -108,6 +114,11 @@ MUTANTS = [
            "        if lower_sq <= dist_sq <= upper_sq:  # MATCH\n",
            ("tests/test_spatial_sampling.py::test_a_constant_extra_coordinate_changes_nothing",)),
     # --- optimal delta
+    # --- pose spatial sampling: the arcsine-free deletion test must prove what the exact test finds
+    Mutant("pose-deletion-bound-without-the-slope", POSE_PY, "weight = 4.0 * lam * largest / math.sin(largest)",
+           "weight = 4.0 * lam", POSE_SS),
+    Mutant("pose-deletion-bound-without-slack", POSE_PY, "bound_sq = weight * weight, lower_sq * (1.0 - 1e-12)",
+           "bound_sq = weight * weight, upper_sq", POSE_SS),
     Mutant("delta-never-refines", DELTA_PY, "    for _ in range(max_bisections):", "    for _ in range(0):", DELTA),
     Mutant("delta-progression-by-4", DELTA_PY, "candidate = good * 2.0", "candidate = good * 4.0", DELTA),
     Mutant("delta-bisection-keeps-bad-side", DELTA_PY, "            good, good_error = middle, value\n        else:\n            bad = middle",

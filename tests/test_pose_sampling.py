@@ -169,6 +169,20 @@ def test_output_ignores_samples_added_on_the_segments(case, seed):
     assert angle(other.q, base.q).max() < 1e-8
 
 
+def test_a_sample_within_the_tolerance_of_delta_is_emitted_as_recorded():
+    """MATCH: poses on one geodesic, each 0.9998 delta from the one before (inside the default tolerance of 1e-3
+    delta): every sample is an output, its position and time bit for bit."""
+    k = np.arange(6.0)
+    x = k[:, None] * [0.003, 0.004, 0.0]  # 5 mm a step
+    q = Rotation.from_rotvec(k[:, None] * [0.0, 0.0, 0.05]).as_quat()  # 0.05 rad a step, 5 mm at lam = 0.1 m/rad
+    t = np.cumsum([0.0, 0.7, 0.1, 2.0, 0.3, 0.9])
+    step = np.hypot(0.005, 0.1 * 0.05)
+    out = lfd.pose_spatial_sampling(t, x, q, step / 0.9998, lam=0.1)
+    np.testing.assert_array_equal(out.x, x)
+    np.testing.assert_array_equal(out.t, t)
+    assert angle(out.q, q).max() < 1e-12
+
+
 def test_beyond_a_quarter_turn_a_sample_added_on_a_segment_can_change_the_output():
     """The other side of the limit above, in closed form: orientation only, turns about z of 0, 170, 190 and 178
     degrees, delta = 175 degrees. The segment 170 -> 190 passes through the half turn (180 degrees from the start)

@@ -165,6 +165,25 @@ def _pose_distance_sq(cx, cq, x, q, i, lam):  # pragma: no cover - compiled
     return _distance_sq(x, i, cx) + turn * turn
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _surely_deleted(cx, cq, x, q, i, weight_sq, bound_sq):  # pragma: no cover - compiled
+    """Whether row ``i`` is closer to the current pose than ``delta - tolerance``, proven without the arcsine.
+
+    With ``h`` the half chord of the quaternions, ``theta = 4 asin(h) <= 4 r h`` for ``h <= h_max``, where
+    ``r = asin(h_max) / h_max`` (``asin(h) / h`` grows). The kernel puts ``h_max`` at the largest angle a deleted
+    sample can have, ``asin(h_max) = (delta - tolerance) / (4 lam)`` (at most pi / 2, where asin ends); past it
+    ``4 lam r h`` alone exceeds ``delta - tolerance``, so the test needs no cap on ``h``. ``r`` is 1 to a few parts
+    in 1e6 at fine steps: only the samples that close to ``delta - tolerance``, one or two an output, go on to the
+    exact test. ``weight_sq = (4 lam r)^2``; ``bound_sq`` is ``(delta - tolerance)^2`` less 1e-12 of it, far above the
+    rounding of the exact test, so that what this proves the exact test finds too (the same outputs, bit for bit)."""
+    a0, a1, a2, a3 = cq[0, 0], cq[0, 1], cq[0, 2], cq[0, 3]
+    b0, b1, b2, b3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
+    if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
+        b0, b1, b2, b3 = -b0, -b1, -b2, -b3
+    half_chord_sq = 0.25 * ((a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2)
+    return _distance_sq(x, i, cx) + weight_sq * half_chord_sq < bound_sq
+
+
 @numba.njit(cache=True, nogil=True)
 def _sample_ok(t, x, q, i):  # pragma: no cover - compiled
     """``t[i]`` and ``x[i]`` finite and ``q[i]`` unit (NaN and inf fail that too); the kernel compares the times."""
@@ -256,6 +275,10 @@ def _pose_kernel(t, x, q, delta, tolerance, lam, out_t, out_x, out_q):  # pragma
     n_samples, n_dims = t.shape[0], x.shape[1]
     upper_sq = (delta + tolerance) * (delta + tolerance)
     lower_sq = (delta - tolerance) * (delta - tolerance)
+    # asin(h) at the largest half chord h a deleted sample can have, and the arcsine's slope bound up to it
+    largest = min((delta - tolerance) / (4.0 * lam), 0.5 * math.pi) if lam > 0.0 else 0.5 * math.pi
+    weight = 4.0 * lam * largest / math.sin(largest)
+    weight_sq, bound_sq = weight * weight, lower_sq * (1.0 - 1e-12)
     if not _sample_ok(t, x, q, 0):
         return _INVALID
     cx, cq, end_q = np.empty(n_dims), np.empty((1, 4)), np.empty((1, 5))
@@ -271,6 +294,8 @@ def _pose_kernel(t, x, q, delta, tolerance, lam, out_t, out_x, out_q):  # pragma
     for j in range(n_samples - 1):  # segment j -> j + 1; sample j + 1 is read and checked here, once
         if not (_sample_ok(t, x, q, j + 1) and t[j + 1] >= t[j]):
             return _INVALID
+        if _surely_deleted(cx, cq, x, q, j + 1, weight_sq, bound_sq):
+            continue  # DELETION, the common case on dense recordings, proven without the arcsine
         dist_sq = _pose_distance_sq(cx, cq, x, q, j + 1, lam)
         if dist_sq < lower_sq:
             continue  # DELETION, the common case on dense recordings
