@@ -200,6 +200,27 @@ def test_batch_with_a_recording_of_more_outputs_than_its_window():
         for name in ("t", "x", "s"):
             np.testing.assert_array_equal(getattr(batched, name), getattr(single, name))
 
+def test_read_only_unaligned_and_integer_inputs_give_the_output_of_a_plain_copy(autolab_recordings):
+    """The single call runs its compiled pass past numba's dispatcher, for float64 C arrays: read-only and unaligned
+    arrays (a Parquet column, a byte buffer) and integer ones must read as a plain float64 copy does."""
+    x = autolab_recordings[0]
+    t = np.arange(len(x)) * 1e-3
+    expected = lfd.spatial_sampling(t.copy(), x.copy(), 0.001)
+    read_only_t, read_only_x = t.copy(), x.copy()
+    read_only_t.flags.writeable = read_only_x.flags.writeable = False
+    raw = np.zeros(x.nbytes + 1, dtype=np.uint8)
+    unaligned_x = np.ndarray(x.shape, dtype=np.float64, buffer=raw[1:].data)
+    unaligned_x[...] = x
+    assert not unaligned_x.flags.aligned
+    for inputs in ((read_only_t, read_only_x), (t, unaligned_x), (t, np.asfortranarray(x)), (list(t), x.tolist())):
+        out = lfd.spatial_sampling(*inputs, 0.001)
+        for name in ("t", "x", "s"):
+            np.testing.assert_array_equal(getattr(out, name), getattr(expected, name))
+    counts = np.arange(40).reshape(20, 2) * 3  # integers: sampled as the same floats
+    np.testing.assert_array_equal(lfd.spatial_sampling(np.arange(20), counts, 2.5).x,
+                                  lfd.spatial_sampling(np.arange(20.0), counts.astype(float), 2.5).x)
+
+
 def test_autolab_symbol_17_at_one_millimetre(autolab_recordings):
     """delta = 1e-3 m on metre data: the case the authors' Python script gets wrong and their MATLAB gets right."""
     delta = 0.001

@@ -272,6 +272,20 @@ def _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, j, k):  # pr
     return _kernel_nd(t, x, delta, tolerance, out_t, out_s, out_x, j, k)
 
 
+_PASS = None  # _spatial_sampling_kernel past numba's dispatcher, from the first call on: see _compiled_pass
+
+
+def _compiled_pass():
+    """:func:`_spatial_sampling_kernel` for float64 C arrays, to be called past numba's dispatcher: typing its eight
+    arguments costs 1.2 us a call there (measured, 4 % of a recording at 1 mm), and :func:`spatial_sampling` has made
+    the types certain (float64 and C-contiguous, ``t`` 1-D and ``x`` 2-D, ``delta`` and ``tolerance`` floats; read-only
+    or unaligned arrays read the same). Compiled, or loaded from numba's cache, at the first call, and kept."""
+    global _PASS
+    vector, matrix = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
+    _PASS = _spatial_sampling_kernel.compile((vector, matrix, types.float64, types.float64, vector, matrix, types.int64, types.int64))
+    return _PASS
+
+
 @numba.njit(cache=True, nogil=True)
 def _polyline_length(x):  # pragma: no cover - compiled
     total = 0.0
@@ -353,7 +367,7 @@ def _finish(t, x, out_ts, out_x, count, j, delta, tolerance, include_end, label)
     while count == _OVERFLOW:  # resumed at segment j after the outputs so far
         filled = out_x.shape[0]
         out_ts, out_x = _grown(out_ts, out_x)
-        count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, j, filled)
+        count, j = (_PASS or _compiled_pass())(t, x, delta, tolerance, out_ts, out_x, j, filled)
     if count == _INVALID:
         check_samples(t, x, label)  # raises the message for what the kernel found
         raise RuntimeError(f"demo '{label}': the kernel refused a sample check_samples accepts; please report this")  # pragma: no cover
@@ -416,10 +430,10 @@ def spatial_sampling(
     t, x = np.ascontiguousarray(t, _FLOAT64), np.ascontiguousarray(x, _FLOAT64)  # (a dtype, not np.float64: 0.1 us)
     if t.ndim != 1 or x.ndim != 2:  # a 1-D x is one column; check_samples refuses the other shapes
         t, x = check_samples(t, x, label, scan=False)
-    n_samples = x.shape[0]
+    n_samples, n_dims = x.shape
     capacity = n_samples + 1 if n_samples < _FIRST_CAPACITY else _FIRST_CAPACITY
-    out_ts, out_x = np.empty(2 * capacity), np.empty((capacity, x.shape[1]))
-    count, j = _spatial_sampling_kernel(t, x, delta, tolerance, out_ts, out_x, 0, 0)  # checks lengths and values
+    out_ts, out_x = np.empty(2 * capacity), np.empty((capacity, n_dims))
+    count, j = (_PASS or _compiled_pass())(t, x, delta, tolerance, out_ts, out_x, 0, 0)  # checks lengths and values
     if count < 2 or include_end:  # full buffers, a bad sample, a path shorter than delta, the end point
         return _finish(t, x, out_ts, out_x, count, j, delta, tolerance, include_end, label)
     return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)
