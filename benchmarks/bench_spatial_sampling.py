@@ -26,7 +26,7 @@ from scipy.spatial.transform import Rotation
 import lfd
 from lfd.datasets import load_autolab
 from lfd.sampling.reference import python_spatial_sampling
-from lfd.sampling.spatial import _spatial_sampling_kernel
+from lfd.sampling.spatial import _compiled_pass
 
 
 def side_by_side(functions, repeats: int) -> list[float]:
@@ -54,7 +54,7 @@ def best_time(function, repeats: int) -> float:
     return best
 
 
-def per_output_on_a_line(repeats: int) -> None:
+def per_output_on_a_line(compiled_pass, repeats: int) -> None:
     """The cost of one output of the compiled pass on a straight line of 60,000 samples, 45 samples a millimetre on
     average, sampled at 1 mm: regular spacing (the CPU predicts where each run of deletions ends) against spacing
     jittered by +-50 % (it cannot), each against the same line with no output (delta = 1 km)."""
@@ -67,8 +67,8 @@ def per_output_on_a_line(repeats: int) -> None:
         buffers = np.empty(2 * (n + 1)), np.empty((n + 1, 3))  # room for n + 1 outputs' t and s, and their x
         times, counts = [], []
         for delta in (1e3, 1e-3):
-            counts.append(_spatial_sampling_kernel(t, x, delta, delta * 1e-3, *buffers, 0, 0)[0])
-            times.append(best_time(lambda: _spatial_sampling_kernel(t, x, delta, delta * 1e-3, *buffers, 0, 0), repeats))
+            counts.append(compiled_pass(t, x, delta, delta * 1e-3, *buffers, 0, 0)[0])
+            times.append(best_time(lambda: compiled_pass(t, x, delta, delta * 1e-3, *buffers, 0, 0), repeats))
         print(f"  on a straight line, spacing {'regular' if jitter == 0 else 'jittered +-50 %'}: "
               f"{(times[1] - times[0]) / (counts[1] - counts[0]) * 1e9:.0f} ns an output ({counts[1]} outputs)")
 
@@ -80,6 +80,7 @@ def main() -> None:
     args = parser.parse_args()
 
     (symbol,) = load_autolab(args.root, symbols=[17])
+    compiled_pass = _compiled_pass()  # the kernel as spatial_sampling calls it, past numba's dispatcher
     ts, xs = [demo.t for demo in symbol], [demo.x for demo in symbol]
     n_samples = sum(len(x) for x in xs)
     cores = numba.config.NUMBA_NUM_THREADS
@@ -104,7 +105,7 @@ def main() -> None:
             [
                 lambda: [(t.sum(), x.sum()) for t, x in zip(ts, xs)],
                 lambda: [lfd.spatial_sampling(t, x, delta, tolerance) for t, x in zip(ts, xs)],
-                lambda: [_spatial_sampling_kernel(t, x, delta, tolerance, *out, 0, 0) for t, x, out in zip(ts, xs, buffers)],
+                lambda: [compiled_pass(t, x, delta, tolerance, *out, 0, 0) for t, x, out in zip(ts, xs, buffers)],
             ],
             args.repeats,
         )
@@ -131,7 +132,7 @@ def main() -> None:
     (fine, n_fine), (coarse, n_coarse) = passes[0.001], passes[0.01]
     print(f"  each output of the compiled pass: {(fine - coarse) / (n_fine - n_coarse) * 1e9:.0f} ns "
           f"((pass at 1 mm - pass at 1 cm) / ({n_fine} - {n_coarse}) outputs)")
-    per_output_on_a_line(args.repeats)
+    per_output_on_a_line(compiled_pass, args.repeats)
 
     # scaling on a larger batch, where thread start-up is amortised: 64 copies of the six recordings
     many_t, many_x = ts * 64, xs * 64
