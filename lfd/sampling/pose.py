@@ -298,7 +298,7 @@ def _pose_kernel(t, x, q, delta, tolerance, lam, out_t, out_x, out_q):  # pragma
             continue  # DELETION, the common case on dense recordings, proven without the arcsine
         dist_sq = _pose_distance_sq(cx, cq, x, q, j + 1, lam)
         if dist_sq < lower_sq:
-            continue  # DELETION, the common case on dense recordings
+            continue  # DELETION of a sample near the bound, by the exact test
         low = 0.0  # c's fraction on this segment once an insertion has put it there
         if dist_sq > upper_sq:
             flip = 1.0 if q[j, 0] * q[j + 1, 0] + q[j, 1] * q[j + 1, 1] + q[j, 2] * q[j + 1, 2] + q[j, 3] * q[j + 1, 3] >= 0.0 else -1.0
