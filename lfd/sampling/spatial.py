@@ -330,6 +330,20 @@ def _batch_kernel(  # pragma: no cover - compiled
         counts[i] = _spatial_sampling_kernel(
             t, x, delta, tolerance, out_ts[2 * first : 2 * end], out_x[first:end], start, start
         )[0]
+    # The outputs, packed: recording i's count t then count s from 2 starts[i] in ``packed_ts``, its x from row
+    # starts[i] of ``packed_x`` (a recording that failed or outgrew its window has none here).
+    starts = np.zeros(lengths.shape[0] + 1, dtype=np.int64)
+    for i in range(lengths.shape[0]):
+        starts[i + 1] = starts[i] + max(counts[i], 0)
+    packed_ts, packed_x = np.empty(2 * starts[-1]), np.empty((starts[-1], n_dims))
+    for i in numba.prange(lengths.shape[0]):
+        first, capacity, start, count = out_offsets[i], out_offsets[i + 1] - out_offsets[i], starts[i], counts[i]
+        for k in range(count):
+            packed_ts[2 * start + k] = out_ts[2 * first + k]
+            packed_ts[2 * start + count + k] = out_ts[2 * first + capacity + k]
+            for m in range(n_dims):
+                packed_x[start + k, m] = out_x[first + k, m]
+    return packed_ts, packed_x, starts
 
 
 def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
@@ -462,8 +476,9 @@ def spatial_sampling_batch(
     Returns
     -------
     list of SpatialSamples
-        One per recording, equal to :func:`spatial_sampling` on each. The number of threads is numba's
-        (``NUMBA_NUM_THREADS`` or :func:`numba.set_num_threads`).
+        One per recording, equal to :func:`spatial_sampling` on each, their arrays views of one packed buffer of all
+        the batch's outputs (40 bytes an output in 3-D). The number of threads is numba's (``NUMBA_NUM_THREADS`` or
+        :func:`numba.set_num_threads`).
     """
     delta, tolerance = _check_step(delta, tolerance)
     ts, xs = list(ts), list(xs)
@@ -487,19 +502,19 @@ def spatial_sampling_batch(
     out_offsets = np.concatenate([[0], np.cumsum(np.minimum(lengths + 1, _FIRST_CAPACITY))]).astype(np.int64)
     out_ts, out_x = np.empty(2 * out_offsets[-1]), np.empty((out_offsets[-1], n_dims))
     counts = np.zeros(len(checked), dtype=np.int64)
-    _batch_kernel(
+    packed_ts, packed_x, starts = _batch_kernel(
         t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_ts, out_x, counts
     )
-    results = []
-    for i, (t, x) in enumerate(checked):
-        count = int(counts[i])
+    results = []  # views of the packed outputs; the windows go with this call
+    for (t, x), label, count, start in zip(checked, labels, counts.tolist(), starts[:-1].tolist(), strict=True):
         if count < 0:  # a bad sample (raises its message), or more outputs than its window (runs alone, growing)
-            results.append(spatial_sampling(t, x, delta, tolerance, include_end, labels[i]))
-            continue
-        first, end = out_offsets[i], out_offsets[i + 1]
-        out_t, out_s, out_x_i = _outputs(out_ts[2 * first : 2 * end], out_x[first:end], count)
-        compact = np.concatenate([out_t, out_s]), out_x_i.copy()  # buffers with room for count: the batch's go
-        results.append(_finish(t, x, *compact, count, 0, delta, tolerance, include_end, labels[i]))
+            results.append(spatial_sampling(t, x, delta, tolerance, include_end, label))
+        elif count < 2 or include_end:  # a buffer with room for count: the short path's error, the end point
+            block = packed_ts[2 * start : 2 * (start + count)], packed_x[start : start + count]
+            results.append(_finish(t, x, *block, count, 0, delta, tolerance, include_end, label))
+        else:
+            t_and_s = packed_ts[2 * start : 2 * (start + count)]
+            results.append(SpatialSamples(t_and_s[:count], packed_x[start : start + count], t_and_s[count:], delta))
     return results
 
 
