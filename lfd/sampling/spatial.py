@@ -317,11 +317,15 @@ def _address(array):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, parallel=True)
 def _batch_kernel(  # pragma: no cover - compiled
-    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_ts, out_x, counts
+    t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, counts
 ):
     # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no packing copy.
     # ``counts`` comes in as zeros, the start state (j, k) of each recording: a literal 0 there lets LLVM specialize
     # the inlined kernel into code 1.4x slower (measured), a value read from memory does not.
+    # Each recording's window: room for min(n + 1, 1024) outputs. Allocated here, not by numpy, which madvises huge
+    # pages for buffers this large: in bench_spatial_sampling.py's process those came back from the OS on every call
+    # (1,327 page faults a call against 483; 16.9 against 13.4 ms for 384 recordings, measured).
+    out_ts, out_x = np.empty(2 * out_offsets[-1]), np.empty((out_offsets[-1], n_dims))
     for i in numba.prange(lengths.shape[0]):
         t = numba.carray(_as_pointer(t_addresses[i]), (lengths[i],))
         x = numba.carray(_as_pointer(x_addresses[i]), (lengths[i], n_dims))
@@ -500,10 +504,9 @@ def spatial_sampling_batch(
     t_addresses = np.array([_address(t) for t, _ in checked], dtype=np.intp)
     x_addresses = np.array([_address(x) for _, x in checked], dtype=np.intp)
     out_offsets = np.concatenate([[0], np.cumsum(np.minimum(lengths + 1, _FIRST_CAPACITY))]).astype(np.int64)
-    out_ts, out_x = np.empty(2 * out_offsets[-1]), np.empty((out_offsets[-1], n_dims))
     counts = np.zeros(len(checked), dtype=np.int64)
     packed_ts, packed_x, starts = _batch_kernel(
-        t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, out_ts, out_x, counts
+        t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, counts
     )
     results = []  # views of the packed outputs; the windows go with this call
     for (t, x), label, count, start in zip(checked, labels, counts.tolist(), starts[:-1].tolist(), strict=True):
