@@ -279,7 +279,6 @@ def test_batch_equals_one_by_one(cases, with_positions):
             np.testing.assert_array_equal(getattr(one, name), getattr(single, name))
 
 
-
 def test_batch_with_a_recording_of_more_outputs_than_its_window():
     """A recording with more outputs than its batch window (min(n + 1, 1024)) runs again alone: still equal."""
     u = np.linspace(0.0, 12 * np.pi, 3000)
@@ -292,6 +291,7 @@ def test_batch_with_a_recording_of_more_outputs_than_its_window():
     for single, batched in zip(singles, lfd.pose_spatial_sampling_batch(ts, xs, qs, 0.01, lam=0.05), strict=True):
         for name in ("t", "x", "q", "s"):
             np.testing.assert_array_equal(getattr(batched, name), getattr(single, name))
+
 
 def test_autolab_symbol_17_at_lam_zero_gives_the_position_counts(autolab_recordings):
     """Real recordings with a turning orientation; lam = 0: the position SS counts of test_spatial_sampling."""

@@ -185,7 +185,6 @@ def test_batch_equals_one_by_one(cases):
         np.testing.assert_array_equal(batched.t, single.t)
 
 
-
 def test_batch_with_a_recording_of_more_outputs_than_its_window():
     """Each recording of a batch has room for min(n + 1, 1024) outputs; one with more (a long helix at a small step)
     runs again alone, growing: the batch still equals one by one, the long one's end included."""
@@ -199,6 +198,7 @@ def test_batch_with_a_recording_of_more_outputs_than_its_window():
     for single, batched in zip(singles, lfd.spatial_sampling_batch(ts, [helix, short], delta, include_end=True)):
         for name in ("t", "x", "s"):
             np.testing.assert_array_equal(getattr(batched, name), getattr(single, name))
+
 
 def test_read_only_unaligned_and_integer_inputs_give_the_output_of_a_plain_copy(autolab_recordings):
     """The single call runs its compiled pass past numba's dispatcher, for float64 C arrays: read-only and unaligned

@@ -103,14 +103,20 @@ def _dtw_score(a, b, q_a, q_b, lam):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _angle(a, i, b, k):  # pragma: no cover - compiled
-    """Rotation angle between unit quaternions ``a[i]`` and ``b[k]`` (rows of (n, 4) arrays, indexed in place:
-    a row view would cost a reference count per sample): ``4 asin(|a - s b| / 2)``, ``s = sign <a, b>``."""
+def _chord_sq(a, i, b, k):  # pragma: no cover - compiled
+    """``|a - s b|^2``, ``s = sign <a, b>``, between unit quaternions ``a[i]`` and ``b[k]`` (rows of (n, 4) arrays,
+    indexed in place: a row view would cost a reference count per sample): the squared chord on one hemisphere."""
     a0, a1, a2, a3 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
     b0, b1, b2, b3 = b[k, 0], b[k, 1], b[k, 2], b[k, 3]
     if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
         b0, b1, b2, b3 = -b0, -b1, -b2, -b3
-    half_chord = 0.5 * math.sqrt((a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2)
+    return (a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2
+
+
+@numba.njit(cache=True, nogil=True)
+def _angle(a, i, b, k):  # pragma: no cover - compiled
+    """Rotation angle between unit quaternions ``a[i]`` and ``b[k]``: ``4 asin(|a - s b| / 2)`` (:func:`_chord_sq`)."""
+    half_chord = 0.5 * math.sqrt(_chord_sq(a, i, b, k))
     if half_chord > 1.0:  # rounding; NaN stays NaN
         half_chord = 1.0
     return 4.0 * math.asin(half_chord)

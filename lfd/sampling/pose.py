@@ -51,7 +51,7 @@ import numba
 import numpy as np
 
 from lfd.demos import UNIT_TOLERANCE, DemoError, check_orientations, check_samples
-from lfd.metrics.geometry import _angle
+from lfd.metrics.geometry import _angle, _chord_sq
 from lfd.sampling.spatial import (
     _FIRST_CAPACITY,
     _INVALID,
@@ -176,12 +176,7 @@ def _surely_deleted(cx, cq, x, q, i, weight_sq, bound_sq):  # pragma: no cover -
     in 1e6 at fine steps: only the samples that close to ``delta - tolerance``, one or two an output, go on to the
     exact test. ``weight_sq = (4 lam r)^2``; ``bound_sq`` is ``(delta - tolerance)^2`` less 1e-12 of it, far above the
     rounding of the exact test, so that what this proves the exact test finds too (the same outputs, bit for bit)."""
-    a0, a1, a2, a3 = cq[0, 0], cq[0, 1], cq[0, 2], cq[0, 3]
-    b0, b1, b2, b3 = q[i, 0], q[i, 1], q[i, 2], q[i, 3]
-    if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
-        b0, b1, b2, b3 = -b0, -b1, -b2, -b3
-    half_chord_sq = 0.25 * ((a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2)
-    return _distance_sq(x, i, cx) + weight_sq * half_chord_sq < bound_sq
+    return _distance_sq(x, i, cx) + weight_sq * (0.25 * _chord_sq(cq, 0, q, i)) < bound_sq
 
 
 @numba.njit(cache=True, nogil=True)

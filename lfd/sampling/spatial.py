@@ -319,7 +319,7 @@ def _address(array):  # pragma: no cover - compiled
 def _batch_kernel(  # pragma: no cover - compiled
     t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, counts
 ):
-    # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no packing copy.
+    # The recordings stay where the caller keeps them (C-contiguous float64, alive for the call): no copy of them.
     # ``counts`` comes in as zeros, the start state (j, k) of each recording: a literal 0 there lets LLVM specialize
     # the inlined kernel into code 1.4x slower (measured), a value read from memory does not.
     # Each recording's window: room for min(n + 1, 1024) outputs. Allocated here, not by numpy, which madvises huge
