@@ -323,8 +323,7 @@ def _batch_kernel(  # pragma: no cover - compiled
     # ``counts`` comes in as zeros, the start state (j, k) of each recording: a literal 0 there lets LLVM specialize
     # the inlined kernel into code 1.4x slower (measured), a value read from memory does not.
     # Each recording's window: room for min(n + 1, 1024) outputs. Allocated here, not by numpy, which madvises huge
-    # pages for buffers this large: in bench_spatial_sampling.py's process those came back from the OS on every call
-    # (1,327 page faults a call against 483; 16.9 against 13.4 ms for 384 recordings, measured).
+    # pages for buffers this large (their faults came back on every call in bench_spatial_sampling.py's process).
     out_ts, out_x = np.empty(2 * out_offsets[-1]), np.empty((out_offsets[-1], n_dims))
     for i in numba.prange(lengths.shape[0]):
         t = numba.carray(_as_pointer(t_addresses[i]), (lengths[i],))
