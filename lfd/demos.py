@@ -137,7 +137,10 @@ def check_orientations(
         Divide each quaternion by its norm first; without it, a norm more than :data:`UNIT_TOLERANCE` from 1 is
         refused.
     scan : bool
-        ``False`` checks the shape only, for a compiled pass that checks the values itself (see ``check_samples``).
+        ``False`` checks the shape only, for a compiled pass that checks the values itself (see ``check_samples``),
+        and divides quaternions that are all within the tolerance by their norm: pose spatial sampling at small
+        steps, or on float32 input, needs them unit to the last digit (others come back as given, for that pass to
+        refuse).
 
     Raises
     ------
@@ -150,8 +153,9 @@ def check_orientations(
         raise DemoError(f"{where}: q must be (n_samples, 4) quaternions (x, y, z, w), got shape {q.shape}")
     if q.shape[0] != n_samples:
         raise DemoError(f"{where}: t has {n_samples} samples but q has {q.shape[0]}")
-    if not scan and not normalize:
-        return q
+    if not scan and not normalize:  # the caller's compiled pass checks the values; a unit-enough input is normalized
+        norms = np.sqrt(np.einsum("ij,ij->i", q, q))
+        return q / norms[:, None] if np.all(np.abs(norms - 1.0) <= UNIT_TOLERANCE) else q
     finite = np.isfinite(q).all(axis=1)
     if not finite.all():
         kind = "NaN" if np.isnan(q).any() else "infinite"

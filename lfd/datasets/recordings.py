@@ -48,7 +48,7 @@ def _names(file: Path) -> list[str]:
         if suffix == ".csv":
             import pandas as pd
 
-            return [str(name) for name in pd.read_csv(file, nrows=0).columns]
+            return [str(name).strip() for name in pd.read_csv(file, nrows=0).columns]  # "t, x, y" names t, x, y
         if suffix == ".parquet":
             import pyarrow.parquet as pq
 
@@ -59,8 +59,9 @@ def _names(file: Path) -> list[str]:
         raise DemoError(f"recording {file}: cannot be read as {suffix[1:]}: {error}") from None
 
 
-def _table(file: Path, names: Sequence[str]) -> dict[str, np.ndarray]:
-    """The named columns (CSV, Parquet: 1-D) or arrays (npz: 1-D or 2-D) of one file as float64."""
+def _table(file: Path, names: Sequence[str], time: str | None) -> dict[str, np.ndarray]:
+    """The named columns (CSV, Parquet: 1-D) or arrays (npz: 1-D or 2-D) of one file as float64; the ``time``
+    column as read (an integer clock stays integer, so that its first stamp is subtracted exactly)."""
     suffix = file.suffix.lower()
     if suffix == ".npz":
         with np.load(file, allow_pickle=False) as arrays:
@@ -68,15 +69,26 @@ def _table(file: Path, names: Sequence[str]) -> dict[str, np.ndarray]:
     else:
         import pandas as pd
 
-        frame = (pd.read_csv(file, usecols=list(names), float_precision="round_trip") if suffix == ".csv"
-                 else pd.read_parquet(file, columns=list(names)))
+        if suffix == ".csv":  # names stripped, as _names gives them
+            frame = pd.read_csv(file, usecols=lambda name: name.strip() in names, float_precision="round_trip",
+                                skipinitialspace=True)
+            frame.columns = [str(name).strip() for name in frame.columns]
+        else:
+            frame = pd.read_parquet(file, columns=list(names))
         raw = {name: frame[name].to_numpy() for name in names}
     table = {}
     for name, values in raw.items():
+        if name == time and np.issubdtype(np.asarray(values).dtype, np.integer):
+            table[name] = np.asarray(values, dtype=np.int64)
+            continue
         try:
             table[name] = np.asarray(values, dtype=np.float64)
         except (TypeError, ValueError):
             raise DemoError(f"recording {file}: column '{name}' is not numeric") from None
+    rows = {len(values) for values in table.values()}
+    if rows == {0}:
+        raise DemoError(f"recording {file}: no rows (only the column names {', '.join(names)}); a demonstration "
+                        "needs at least 2 samples")
     return table
 
 
@@ -102,7 +114,8 @@ def load_recordings(
     rate : float, optional
         Sampling rate in Hz, for files without a time column (``time=None``): ``t = arange(n) / rate``.
     time_unit : {"s", "ms", "us", "ns"}
-        The time column's unit; times are returned in seconds.
+        The time column's unit; times are returned in seconds from the file's first sample (an integer column, e.g.
+        epoch nanoseconds, has its first stamp subtracted exactly, before the conversion to float).
 
     Returns
     -------
@@ -147,11 +160,11 @@ def load_recordings(
     for group, files in groups:
         demos = []
         for file in files:
-            table = _table(file, wanted[file] + ([time] if time is not None else []))
+            table = _table(file, wanted[file] + ([time] if time is not None else []), time)
             x = np.column_stack([table[name].reshape(len(table[name]), -1) for name in wanted[file]])
-            if time is not None:
-                t = table[time].reshape(-1) * _TIME_UNITS[time_unit]
-                t = t - t[0] if t.size else t
+            if time is not None:  # the first stamp subtracted before the float conversion (epoch ns keep their digits)
+                t = table[time].reshape(-1)
+                t = (t - t[0]).astype(np.float64) * _TIME_UNITS[time_unit] if t.size else t.astype(np.float64)
             else:
                 t = np.arange(x.shape[0]) / float(rate)
             try:
