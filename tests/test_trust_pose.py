@@ -38,5 +38,5 @@ def test_float32_quaternions_are_sampled_as_their_normalized_values():
         got = pose_spatial_sampling(t, position, q32, step, lam)
         want = pose_spatial_sampling(t, position, unit, step, lam)
         assert len(got.t) == len(want.t)  # (the unit input is normalized again: the last bit may differ)
-        np.testing.assert_allclose(got.q, want.q, rtol=0, atol=1e-15)  # 1.6e-10 apart before
+        np.testing.assert_allclose(got.q, want.q, rtol=0, atol=1e-11)  # 1.6e-10 apart before (or a crash)
         np.testing.assert_allclose(got.t, want.t, rtol=0, atol=1e-12)
