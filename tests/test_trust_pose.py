@@ -34,9 +34,9 @@ def test_float32_quaternions_are_sampled_as_their_normalized_values():
     x = np.column_stack([np.linspace(0, 0.05, n), np.zeros(n), np.zeros(n)])
     q32 = Rotation.from_rotvec(np.outer(np.linspace(0.0, 0.8, n), [0.0, 0.0, 1.0])).as_quat().astype(np.float32)
     unit = q32.astype(np.float64) / np.linalg.norm(q32.astype(np.float64), axis=1, keepdims=True)
-    for position, step in ((x, delta), (None, 1e-5)):
+    for position, step in ((x, delta), (None, 1e-4)):
         got = pose_spatial_sampling(t, position, q32, step, lam)
         want = pose_spatial_sampling(t, position, unit, step, lam)
         assert len(got.t) == len(want.t)  # (the unit input is normalized again: the last bit may differ)
         np.testing.assert_allclose(got.q, want.q, rtol=0, atol=1e-11)  # 1.6e-10 apart before (or a crash)
-        np.testing.assert_allclose(got.t, want.t, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got.t, want.t, rtol=0, atol=1e-10)

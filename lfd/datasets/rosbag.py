@@ -15,14 +15,19 @@ kind            message type                         positions ``x`` (orientatio
 ``joints``      ``sensor_msgs/JointState``           ``position`` of the named joints (n_joints,)
 ==============  ===================================  ===================================================
 
-Times are the messages' header stamps, in seconds from the first sample of each demonstration; a topic whose
-stamps are all zero (never filled) falls back to the bag's receive times, with a warning and
-``meta["time_source"] = "receive"``.
+Times are the messages' header stamps, in seconds from the first sample of each demonstration. Each bag decides on
+its own: a bag whose topic has any zero header stamp (never filled, or not yet filled by a publisher starting up)
+falls back to the bag's receive times, with a warning that names that bag and topic (for /tf: the edges of the chain
+with zero stamps, and then every edge of the chain uses receive times, so that they share one clock). Each
+``meta["sources"]`` entry says which clock its demo has, and ``meta["time_source"]`` is ``"header"``, ``"receive"``,
+or ``"mixed"`` for a folder of bags that differ.
 
 Demonstrations are split by bag file (one bag, or a folder of bags), then within each bag by a list of
 ``(start, end)`` times or by pauses. A pause is found on the arc length, as spatial sampling sees it: the path is
 sampled every ``pause_distance``, and a step that takes longer than ``pause_duration`` seconds is a stationary
-interval. Jitter below ``pause_distance`` never adds arc length, so sensor noise does not hide a pause.
+interval. Sensor noise at rest makes single spatial samples around the rest point; a stretch between two pauses
+counts as motion only when it moves more than ``2 * pause_distance`` from the rest where it starts, so that such
+noise neither cuts a pause into two nor becomes a demonstration of its own.
 
 Every check runs before any demonstration is built, and each error names the bag, the topic and the problem.
 """
@@ -144,6 +149,25 @@ class _Samples:
     received: np.ndarray  # (n,) int64
     x: np.ndarray  # (n, d)
     q: np.ndarray | None  # (n, 4) or None
+    clock: np.ndarray | None = None  # (n,) int64 ns: the times chosen (header stamps or receive times)
+    source: str | None = None  # "header" or "receive"
+
+
+def _choose_clock(samples: _Samples, stamps: str, where: str) -> _Samples:
+    """The samples with their clock: header stamps, or the receive times when asked or when any stamp is zero."""
+    if stamps == "receive":
+        samples.clock, samples.source = samples.received, "receive"
+        return samples
+    zero = np.flatnonzero(samples.stamps == 0)
+    if not zero.size:
+        samples.clock, samples.source = samples.stamps, "header"
+        return samples
+    what = "are all zero" if zero.size == len(samples.stamps) else \
+        f"are zero for {zero.size} of {len(samples.stamps)} messages (first at message {int(zero[0])})"
+    warnings.warn(f"{where}: header stamps {what}; this bag uses the bag's receive times (stamps='receive' for "
+                  "every bag)", stacklevel=3)
+    samples.clock, samples.source = samples.received, "receive"
+    return samples
 
 
 def _messages(reader, topics: Sequence[str]):
@@ -239,11 +263,13 @@ def _edge(rows: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             np.array([row[2] for row in rows], dtype=np.float64))
 
 
-def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str) -> _Samples:
+def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str, stamps_mode: str = "header") -> _Samples:
     """The pose of ``child_frame`` in ``frame`` (n, 3) and (n, 4), composed along the /tf (and /tf_static) tree.
 
     The clock is the moving edge of the chain with the most messages; the other moving edges are interpolated at its
-    stamps (translations linearly, rotations by slerp, held at their ends); static edges are constant.
+    times (translations linearly, rotations by slerp, held at their ends); static edges are constant. Every edge is
+    on one clock: the header stamps, or the receive times when asked or when a moving edge has a zero stamp (with a
+    warning naming those edges).
     """
     from scipy.spatial.transform import Rotation, Slerp
 
@@ -271,11 +297,19 @@ def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str) -> _Sa
         raise BagError(f"rosbag {bag}, topic '{topic}': every transform from '{frame}' to '{child_frame}' is static; "
                        "a demonstration needs a moving frame")
     clock_key = max(moving, key=lambda key: len(edges[key]))
-    stamps, received, _ = _edge(edges[clock_key])
+    zero = [f"{parent} -> {child}" for parent, child in moving if (_edge(edges[(parent, child)])[0] == 0).any()]
+    source = "receive" if stamps_mode == "receive" or zero else "header"
+    if zero and stamps_mode == "header":
+        warnings.warn(f"rosbag {bag}, topic '{topic}': header stamps are zero on edge(s) {', '.join(zero)} of the "
+                      f"chain {frame} -> {child_frame}; every edge of this bag's chain uses the bag's receive times",
+                      stacklevel=3)
+    column = 1 if source == "receive" else 0
+    header, received, _ = _edge(edges[clock_key])
+    stamps = received if source == "receive" else header
     at = (stamps - stamps[0]) / 1e9  # seconds, exact before the float conversion
     rotation, translation = Rotation.identity(len(stamps)), np.zeros((len(stamps), 3))
     for parent, child, forward in chain:
-        times, _, values = _edge(edges[(parent, child)])
+        times, values = _edge(edges[(parent, child)])[column], _edge(edges[(parent, child)])[2]
         if (parent, child) == clock_key:
             step_t, step_r = values[:, :3], Rotation.from_quat(values[:, 3:])
         elif (parent, child) in static:
@@ -295,7 +329,7 @@ def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str) -> _Sa
             step_t = -step_r.apply(step_t)
         translation = translation + rotation.apply(step_t)
         rotation = rotation * step_r
-    return _Samples(stamps, received, translation, rotation.as_quat())
+    return _Samples(header, received, translation, rotation.as_quat(), clock=stamps, source=source)
 
 
 # ------------------------------------------------------------------------------------------------------ splitting
@@ -428,8 +462,9 @@ def load_rosbag(
     pause_distance : float
         How far the path must move, in the data's unit (m, rad), to count as motion.
     stamps : {"header", "receive"}
-        Times from the header stamps (a topic whose stamps are all zero falls back to receive times, with a
-        warning), or from the bag's receive times.
+        Times from the header stamps, or from the bag's receive times. With ``"header"``, a bag whose stamps are
+        zero (all or some; for /tf, on any moving edge of the chain) falls back to its receive times, with a warning
+        naming the bag and topic (and the edges); the other bags keep their stamps.
     orientation : bool
         Keep the orientations of pose, odometry, transform and /tf topics as ``q`` (n, 4), scipy's ``(x, y, z, w)``,
         normalized; ``False`` reads positions only. Quaternions that are all zero (never filled in) are dropped.
@@ -441,8 +476,9 @@ def load_rosbag(
     DemoSet
         One demo per stretch, ``t`` (N_i,) in seconds from its first sample, ``x`` (N_i, d) in metres (joints: rad
         or m), ``q`` (N_i, 4) for oriented kinds; labels ``"<bag>/<k>"``. ``meta`` holds ``source``, ``topic``,
-        ``kind``, ``msgtype``, ``unit``, ``time_source``, ``orientation`` and ``sources``: per demo, its bag, topic
-        and time range (``start``, ``end``, seconds of the bag's clock).
+        ``kind``, ``msgtype``, ``unit``, ``time_source`` (``"header"``, ``"receive"`` or ``"mixed"``), ``orientation``
+        and ``sources``: per demo, its bag, topic, time range (``start``, ``end``, seconds of the bag's clock) and
+        ``time_source``.
 
     Raises
     ------
@@ -450,8 +486,8 @@ def load_rosbag(
         A bag that does not exist.
     BagError
         Naming the bag and the topic: not a bag; topic absent (the message lists the bag's topics and types); a type
-        lfd does not read or another than ``kind``; no /tf chain between the frames; joints absent; stamps going
-        backwards; no motion.
+        lfd does not read or another than ``kind``; no /tf chain between the frames; joints absent; a message that
+        cannot be read (corrupt); stamps going backwards; no motion.
     """
     if stamps not in ("header", "receive"):
         raise ValueError(f"load_rosbag: stamps must be 'header' or 'receive', got {stamps!r}")
@@ -469,19 +505,23 @@ def load_rosbag(
         topic, kind = _check(readers, bags, topic, kind, frame, child_frame, joints)
         recordings, skipped = [], 0
         for reader, bag in zip(readers, bags, strict=True):
-            if kind == "tf":
-                samples = _read_tf(reader, bag, topic, frame, child_frame)
-            elif kind == "joints":
-                samples, joints, dropped = _read_joints(reader, bag, topic, joints)
-                skipped += dropped
-            else:
-                samples = _read_poses(reader, topic, kind)
+            try:
+                if kind == "tf":
+                    samples = _read_tf(reader, bag, topic, frame, child_frame, stamps)
+                elif kind == "joints":
+                    samples, joints, dropped = _read_joints(reader, bag, topic, joints)
+                    samples = _choose_clock(samples, stamps, f"rosbag {bag}, topic '{topic}'")
+                    skipped += dropped
+                else:
+                    samples = _choose_clock(_read_poses(reader, topic, kind), stamps, f"rosbag {bag}, topic '{topic}'")
+            except BagError:
+                raise
+            except Exception as error:  # noqa: BLE001 - a corrupt message: rosbags' and the deserializer's own errors
+                raise BagError(f"rosbag {bag}, topic '{topic}': a message cannot be read ({type(error).__name__}: "
+                               f"{' '.join(str(error).split())})") from None
             recordings.append(samples)
 
-    header = stamps == "header" and all(bool(samples.stamps.any()) for samples in recordings)
-    if stamps == "header" and not header:
-        warnings.warn(f"rosbag {bags[0]}, topic '{topic}': header stamps are zero; using the bag's receive times",
-                      stacklevel=2)
+    sources_used = {samples.source for samples in recordings}
     if recordings[0].q is None:
         orientations = "none"
     elif not orientation:
@@ -492,7 +532,7 @@ def load_rosbag(
 
     demos, sources = [], []
     for bag, samples in zip(bags, recordings, strict=True):
-        clock = samples.stamps if header else samples.received
+        clock, header = samples.clock, samples.source == "header"
         where = f"rosbag {bag}, topic '{topic}'"
         if len(clock) < 2:
             raise BagError(f"{where}: {len(clock)} message(s); a demonstration needs at least 2")
@@ -519,14 +559,14 @@ def load_rosbag(
             except DemoError as error:
                 raise BagError(f"{where}: {error}") from None
             sources.append({"bag": str(bag), "topic": topic, "start": float(clock[segment][0] / 1e9),
-                            "end": float(clock[segment][-1] / 1e9)})
+                            "end": float(clock[segment][-1] / 1e9), "time_source": samples.source})
     meta = {
         "source": "rosbag",
         "topic": topic,
         "kind": kind,
         "msgtype": MESSAGE_TYPES[kind][0],
         "unit": "rad or m (per joint)" if kind == "joints" else "m",
-        "time_source": "header" if header else "receive",
+        "time_source": sources_used.pop() if len(sources_used) == 1 else "mixed",
         "orientation": orientations,
         "sources": sources,
     }
