@@ -138,7 +138,7 @@ def test_second_export_to_the_same_target_is_refused_while_one_runs(tmp_path):
     thread.start()
     try:
         assert started.wait(120)
-        assert lock_of(target).read_text().strip() == str(os.getpid())
+        assert lock_of(target).read_text().split()[0] == str(os.getpid())  # PID, start time
         with pytest.raises(FileExistsError, match=rf"another export \(PID {os.getpid()}\) is writing"):
             export_lerobot(demos(3), target, overwrite=True)
         assert len(partials(target)) == 1  # the first export's work folder is left alone

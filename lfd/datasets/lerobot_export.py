@@ -28,10 +28,11 @@ sampled data are not, so re-time them first (:func:`lfd.retime.retime_set`) or r
 Safe writing: the export writes into a hidden sibling folder ``.<target>.lfd-partial-*`` and renames it into place
 once ``finalize()`` has run; a failure or an interrupt removes that folder. ``overwrite=True`` replaces only a LeRobot
 dataset (a folder holding ``meta/info.json``) or an empty folder, anything else is refused and nothing is deleted,
-and the old dataset is replaced only by a complete one. A lock file ``.<target>.lfd-lock`` holding the writer's PID
-refuses a second export to the same target while one runs. A process killed outright (SIGKILL) may leave a partial
-folder behind, never a partial target: the next export to that target removes it, and puts back a previous dataset
-that the kill left inside it (a kill between the two renames of an overwrite).
+and the old dataset is replaced only by a complete one. A lock file ``.<target>.lfd-lock`` holding the writer's PID and
+start time (:mod:`lfd.lock`) refuses a second export to the same target while one runs. A process killed outright (SIGKILL) may leave a partial
+folder and its lock behind, never a partial target: the next export to that target (also one that is then refused)
+removes them, and puts back a previous dataset that the kill left inside it (a kill between the two renames of an
+overwrite).
 """
 
 from __future__ import annotations
@@ -332,52 +333,48 @@ def _replaceable(target: Path, overwrite: bool, flag: str = "overwrite=True", wh
     )
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # another user's process
-        return True
-    return True
+def _lock_file(target: Path) -> Path:
+    return target.parent / f".{target.name}{_LOCK}"
 
 
 @contextlib.contextmanager
 def _lock(target: Path, who: str) -> Iterator[None]:
-    """Hold ``.<target>.lfd-lock`` (the holder's PID) while exporting; a live holder's lock refuses, a dead one's
-    is taken over."""
-    lock = target.parent / f".{target.name}{_LOCK}"
-    mine = lock.with_name(f"{lock.name}.{os.getpid()}")
+    """Hold ``.<target>.lfd-lock`` (see :mod:`lfd.lock`) while exporting: a live holder refuses, a dead one's lock
+    (its PID gone, or reused by a process started at another time) is taken over."""
+    from lfd.lock import Locked, acquire, release
+
+    lock = _lock_file(target)
     try:
-        mine.write_text(f"{os.getpid()}\n")
+        acquire(lock, f"{who}: another export (PID {{pid}}) is writing {target}; wait until it ends (its lock is "
+                      f"{lock})")
+    except Locked:
+        raise
     except OSError as error:
-        raise OSError(f"{who}: cannot write to {target.parent}: {error}") from error
-    try:
-        for _ in range(3):
-            try:
-                os.link(mine, lock)  # atomic: the lock appears with its PID in it
-                break
-            except FileExistsError:
-                try:
-                    holder = int(lock.read_text().strip() or 0)
-                except (OSError, ValueError):
-                    holder = 0
-                if holder and _alive(holder):
-                    raise FileExistsError(
-                        f"{who}: another export (PID {holder}) is writing {target}; wait until it ends (its lock is "
-                        f"{lock})") from None
-                log.warning("taking over %s, left by an export that is no longer running", lock)
-                with contextlib.suppress(FileNotFoundError):
-                    lock.unlink()
-        else:
-            raise FileExistsError(f"{who}: cannot take the lock {lock}")
-    finally:
-        mine.unlink()
+        raise OSError(f"{who}: {error}") from None
     try:
         yield
     finally:
-        with contextlib.suppress(FileNotFoundError):
-            lock.unlink()
+        release(lock)
+
+
+def _recover(target: str | os.PathLike, who: str = "export_lerobot") -> None:
+    """Clear what an export killed outright (SIGKILL) left at ``target``: its stale lock and partial folders.
+
+    A previous dataset inside a partial folder (a kill between the two renames of an overwrite) goes back to
+    ``target``. Done before ``target`` is checked, so that a refused export also leaves no debris.
+
+    Raises
+    ------
+    FileExistsError
+        A live export holds the lock.
+    """
+    target = Path(target).absolute()
+    if not target.parent.is_dir():
+        return
+    if not os.path.lexists(_lock_file(target)) and not any(target.parent.glob(f".{target.name}{_PARTIAL}*")):
+        return
+    with _lock(target, who):
+        _recover_partials(target)
 
 
 def _recover_partials(target: Path) -> None:
@@ -493,6 +490,7 @@ def export_lerobot(
     features = _features(sets, episodes, action, environment_state, dict(names or {}))
 
     target = Path(target).absolute()
+    _recover(target)
     _replaceable(target, overwrite)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -715,6 +713,7 @@ def export_main(argv: Sequence[str] | None = None) -> int:
     law = _law(args, parser) if args.ss is not None else None
     aligner = _aligner(args.barycenter, parser) if args.barycenter else None
     target = Path(args.target).absolute()
+    _recover(target, "lfd-export")  # a killed export's lock and partial folder; a dataset it held goes back
     _replaceable(target, args.overwrite, "--overwrite", "lfd-export")  # before any work
 
     sets = LOADERS[args.dataset](args)

@@ -15,7 +15,15 @@ import math
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
-__all__ = ["ALLOWED_PREFIXES", "ConfigError", "TargetNotAllowed", "check_parameters", "instantiate", "targets"]
+__all__ = [
+    "ALLOWED_PREFIXES",
+    "ConfigError",
+    "TargetNotAllowed",
+    "check_parameters",
+    "check_runner",
+    "instantiate",
+    "targets",
+]
 
 #: Prefixes that may always be built: the library itself and the standard library's plain containers.
 ALLOWED_PREFIXES: tuple[str, ...] = ("lfd.",)
@@ -38,6 +46,7 @@ def _count(least: int) -> Callable[[Any], bool]:
 
 
 #: Parameter name -> (test, what the value must be); applies to the parameter in any stage that has it.
+#: The value must be a number (or null), or one of :data:`PARAMETER_WORDS`.
 PARAMETER_RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "delta": (_positive, "> 0"),
     "delta_start": (_positive, "> 0"),
@@ -54,11 +63,15 @@ PARAMETER_RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
 }
 
 
+#: Words a numeric parameter may hold instead of a number (``align.n_components=auto``: chosen by BIC).
+PARAMETER_WORDS: dict[str, tuple[str, ...]] = {"n_components": ("auto",)}
+
+
 def check_parameters(config: Any, key: str) -> None:
     """Refuse the parameters of a node that would make every group fail.
 
-    Every number must be finite; the parameters of :data:`PARAMETER_RULES` must meet their rule; a list (shapes,
-    symbols) must not be empty (``null`` means all).
+    Every number must be finite; the parameters of :data:`PARAMETER_RULES` must be numbers (not a string, a list or
+    a boolean) that meet their rule; a list (shapes, symbols) must not be empty (``null`` means all).
 
     Parameters
     ----------
@@ -82,6 +95,12 @@ def check_parameters(config: Any, key: str) -> None:
         if str(name).startswith("_") or value is None:
             continue
         where = f"{key}.{name}"
+        rule = PARAMETER_RULES.get(str(name))
+        if (rule is not None and (isinstance(value, bool) or not isinstance(value, int | float))
+                and value not in PARAMETER_WORDS.get(str(name), ())):
+            words = "".join(f" or '{word}'" for word in PARAMETER_WORDS.get(str(name), ()))
+            shown = "(empty)" if value == "" else value
+            raise ConfigError(f"{where}={shown}: must be a number {rule[1]}{words}, not {type(value).__name__}")
         if isinstance(value, Mapping):
             check_parameters(value, where)
             continue
@@ -93,9 +112,34 @@ def check_parameters(config: Any, key: str) -> None:
             continue
         if not math.isfinite(value):
             raise ConfigError(f"{where}={value}: must be a finite number")
-        rule = PARAMETER_RULES.get(str(name))
         if rule is not None and not rule[0](value):
             raise ConfigError(f"{where}={value}: must be {rule[1]}")
+
+
+def check_runner(config: Any, key: str = "runner") -> None:
+    """Refuse a ``runner`` node whose values no run could use (before any file is written).
+
+    ``n_jobs`` must be an integer >= 1, ``threads`` null or an integer >= 1, ``progress`` true or false.
+
+    Raises
+    ------
+    ConfigError
+        Naming the key and its value, e.g. ``runner.n_jobs=0: must be an integer >= 1``.
+    """
+    from omegaconf import DictConfig, OmegaConf
+
+    if isinstance(config, DictConfig):
+        config = OmegaConf.to_container(config, resolve=True)
+    config = dict(config or {})
+    for name, nullable in (("n_jobs", False), ("threads", True)):
+        value = config.get(name)
+        if value is None and nullable:
+            continue
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            shown = "(empty)" if value == "" else value
+            raise ConfigError(f"{key}.{name}={shown}: must be an integer >= 1" + (" or null" if nullable else ""))
+    if not isinstance(config.get("progress", True), bool):
+        raise ConfigError(f"{key}.progress={config['progress']}: must be true or false")
 
 
 def targets(config: Any) -> list[str]:

@@ -15,8 +15,11 @@ A run folder survives interruption. Each group is saved as it finishes (``groups
 ``groups/<group>.json``, its row), then ``metrics.csv`` (the finished rows, loader order), ``timings.csv`` (the
 ``seconds_*`` / ``ratio_*`` columns, so that two runs of one config give byte-identical metrics files) and
 ``run.json`` (state ``running`` until every group is done, then ``complete``; the expected groups; the row count and
-SHA-256 of both tables) are rewritten. Every file is written to a temporary name and renamed, so a kill leaves the old
-file or the new one, never half of one. ``run(out_dir, resume=True)`` runs only the groups without a row.
+SHA-256 of both tables and of every group's two files) are rewritten. Every file is written to a temporary name and
+renamed, so a kill leaves the old file or the new one, never half of one; a write that fails (a full disk) removes its
+temporary file and names the file it could not write (:class:`WriteError`), and a run's start removes the temporary
+files a killed run left. ``run(out_dir, resume=True)`` runs only the groups without a row, and again every group whose
+files are missing or do not match their SHA-256 in ``run.json`` (changed after the run).
 """
 
 from __future__ import annotations
@@ -26,7 +29,9 @@ import io
 import json
 import logging
 import os
+import re
 import signal
+import sys
 import threading
 import time
 import traceback
@@ -48,6 +53,8 @@ __all__ = [
     "RUN_STATE",
     "ResumeMismatch",
     "TIMINGS",
+    "WriteError",
+    "die_with_parent",
     "read_state",
     "refuse_existing_run",
     "sha256",
@@ -75,13 +82,68 @@ class ResumeMismatch(ValueError):
     """A resumed run would not continue the run in its folder (another config, other groups)."""
 
 
+class WriteError(OSError):
+    """A file of a run could not be written (a full disk, a read-only folder); ``filename`` is the file."""
+
+    def __str__(self) -> str:
+        return f"cannot write {self.filename}: {self.strerror}"
+
+
+#: A temporary file of :func:`write_atomic`: ``.<name>.<pid>.tmp``.
+_TEMPORARY = re.compile(r"^\..+\.\d+\.tmp$")
+
+
 def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename it into place."""
+    """Write ``data`` to ``path`` through a temporary file in the same folder, then rename it into place.
+
+    Raises
+    ------
+    WriteError
+        The file could not be written (the old one, if any, is left as it was, and the temporary file is removed).
+    """
     path = Path(path)
     temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    with open(temporary, "wb") as handle:
-        handle.write(data.encode() if isinstance(data, str) else data)
-    os.replace(temporary, path)
+    try:
+        with open(temporary, "wb") as handle:
+            handle.write(data.encode() if isinstance(data, str) else data)
+        os.replace(temporary, path)
+    except BaseException as error:
+        try:
+            temporary.unlink()
+        except OSError:
+            pass
+        if isinstance(error, OSError) and not isinstance(error, WriteError):
+            raise WriteError(error.errno, error.strerror or str(error), str(path)) from None
+        raise
+
+
+def _remove_temporaries(out: Path) -> None:
+    """Remove the temporary files a killed run left in ``out`` (one writer per folder: none of them is live)."""
+    for folder in (out, out / "groups", out / "figures"):
+        if folder.is_dir():
+            for file in folder.iterdir():
+                if _TEMPORARY.match(file.name) and file.is_file():
+                    log.info("removing %s, left by an interrupted write", file)
+                    file.unlink(missing_ok=True)
+
+
+def die_with_parent(parent: int) -> None:
+    """In a worker process: end this process with SIGKILL when its parent ``parent`` ends (even by SIGKILL).
+
+    Linux only (``prctl(PR_SET_PDEATHSIG)``); elsewhere nothing is done. The kernel sends the signal when the thread
+    that started the worker ends; joblib starts them from the thread that runs ``Parallel``.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    import ctypes
+
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL, 0, 0, 0)  # PR_SET_PDEATHSIG = 1
+    except (OSError, AttributeError):  # pragma: no cover - no prctl in this libc
+        return
+    if os.getppid() != parent:  # the parent ended before the signal was asked for
+        os._exit(128 + signal.SIGKILL)
 
 
 def sha256(path: str | Path) -> str:
@@ -230,8 +292,8 @@ class Pipeline:
         self.method = method or (getattr(align, "name", "aligner") if align is not None else "none")
         self.label = label or f"{'SS' if self.domain == 'arc_length' else 'TIME'}/{self.method.upper()}"
         self.tags = dict(tags or {})
-        self.n_jobs = int(n_jobs)
-        self.threads = None if threads is None else int(threads)
+        self.n_jobs = _count(n_jobs, "n_jobs")
+        self.threads = None if threads is None else _count(threads, "threads")
         self.progress = bool(progress)
 
     @property
@@ -346,20 +408,22 @@ class Pipeline:
         if len(set(files)) < len(files):
             raise ValueError(f"two groups share a name (file names {files}); every group needs its own")
         done: dict[int, GroupResult] = {}
+        digests: dict[int, dict[str, str]] = {}  # per finished group: its two files and their SHA-256
         if out is not None:
             if state is not None and state.get("groups") not in (None, names):
                 raise ResumeMismatch(f"{out} was run on the groups {state.get('groups')}, not {names}")
+            _remove_temporaries(out)
             if resume:
-                done = self._saved(out, groups, files)
+                done, digests = self._saved(out, groups, files, state)
             (out / "groups").mkdir(parents=True, exist_ok=True)
-            self._write_tables(out, names, done, signature)
+            self._write_tables(out, names, done, signature, digests)
         todo = [(index, group) for index, group in enumerate(groups) if index not in done]
         with self._limit_threads():
             if self.n_jobs > 1 and len(todo) > 1:
                 from joblib import Parallel, delayed
 
                 finished = Parallel(n_jobs=self.n_jobs, backend="loky", return_as="generator_unordered")(
-                    delayed(self._indexed_group)(index, group) for index, group in todo
+                    delayed(self._indexed_group)(index, group, os.getpid()) for index, group in todo
                 )
             else:
                 finished = (self._indexed_group(index, group) for index, group in todo)
@@ -367,30 +431,51 @@ class Pipeline:
                 done[index] = result
                 if out is not None:
                     with _signals_held():
-                        self._save_group(out, files[index], result)
-                        self._write_tables(out, names, done, signature)
+                        digests[index] = self._save_group(out, files[index], result)
+                        self._write_tables(out, names, done, signature, digests)
         if out is not None:
             self._draw(out, names, files)
-            self._write_tables(out, names, done, signature, complete=True)
+            self._write_tables(out, names, done, signature, digests, complete=True)
         return [done[index] for index in range(len(groups))]
 
-    def _indexed_group(self, index: int, group: DemoSet) -> tuple[int, GroupResult]:
+    def _indexed_group(self, index: int, group: DemoSet, parent: int | None = None) -> tuple[int, GroupResult]:
+        if parent is not None and parent != os.getpid():  # in a worker: it ends with the process that started it
+            die_with_parent(parent)
         return index, self.run_group(group)
 
     @staticmethod
-    def _saved(out: Path, groups: Sequence[DemoSet], files: Sequence[str]) -> dict[int, GroupResult]:
-        """The groups of ``out`` whose row and arrays were saved (an unreadable row file is run again)."""
-        saved = {}
+    def _saved(out: Path, groups: Sequence[DemoSet], files: Sequence[str],
+               state: Mapping | None) -> tuple[dict[int, GroupResult], dict[int, dict[str, str]]]:
+        """The groups of ``out`` whose row and arrays were saved, with their files' SHA-256.
+
+        A group is run again when a file is missing or unreadable, or (with a record that holds the checksums) when a
+        file does not match its SHA-256 in ``run.json`` or was written after the record (a kill in between).
+        """
+        recorded = (state or {}).get("files")
+        saved, digests = {}, {}
         for index, (group, file) in enumerate(zip(groups, files, strict=True)):
-            row_file, arrays = out / "groups" / f"{file}.json", out / "groups" / f"{file}.npz"
-            if row_file.is_file() and arrays.is_file():
-                try:
-                    row = json.loads(row_file.read_text())["row"]
-                except (OSError, ValueError, KeyError):
-                    log.warning("group '%s': unreadable %s, running it again", group.name, row_file)
+            paths = {f"groups/{file}.{kind}": out / "groups" / f"{file}.{kind}" for kind in ("npz", "json")}
+            if not all(path.is_file() for path in paths.values()):
+                lost = [name for name, path in paths.items() if not path.is_file() and name in (recorded or {})]
+                if lost:
+                    log.warning("group '%s': %s is missing; running it again", group.name, out / lost[0])
+                continue
+            digest = {name: sha256(path) for name, path in paths.items()}
+            if recorded is not None:
+                changed = [name for name in digest if recorded.get(name) != digest[name]]
+                if changed:
+                    if any(name in recorded for name in changed):
+                        log.warning("group '%s': %s does not match run.json (changed after the run); running it "
+                                    "again", group.name, out / changed[0])
                     continue
-                saved[index] = GroupResult(row=row, raw=group, demos=None, alignment=None)
-        return saved
+            try:
+                row = json.loads(paths[f"groups/{file}.json"].read_text())["row"]
+            except (OSError, ValueError, KeyError):
+                log.warning("group '%s': unreadable %s, running it again", group.name, paths[f"groups/{file}.json"])
+                continue
+            saved[index] = GroupResult(row=row, raw=group, demos=None, alignment=None)
+            digests[index] = digest
+        return saved, digests
 
     def _bar(self, results, total: int):
         if not self.progress:
@@ -400,17 +485,21 @@ class Pipeline:
         return tqdm(results, total=total, desc=self.label, unit="group")
 
     @staticmethod
-    def _save_group(out: Path, file: str, result: GroupResult) -> None:
-        """The group's arrays, then its row (whose presence marks the group done)."""
+    def _save_group(out: Path, file: str, result: GroupResult) -> dict[str, str]:
+        """The group's arrays, then its row (whose presence marks the group done); the SHA-256 of both files."""
         buffer = io.BytesIO()
         np.savez_compressed(buffer, **_arrays(result))
-        write_atomic(out / "groups" / f"{file}.npz", buffer.getvalue())
         record = {"row": result.row, "traceback": result.traceback}
-        write_atomic(out / "groups" / f"{file}.json", json.dumps(record, indent=1, default=_plain) + "\n")
+        digests = {}
+        for kind, data in (("npz", buffer.getvalue()),
+                           ("json", (json.dumps(record, indent=1, default=_plain) + "\n").encode())):
+            write_atomic(out / "groups" / f"{file}.{kind}", data)
+            digests[f"groups/{file}.{kind}"] = hashlib.sha256(data).hexdigest()
+        return digests
 
     @staticmethod
     def _write_tables(out: Path, names: Sequence[str], done: Mapping[int, GroupResult], signature: str | None,
-                      complete: bool = False) -> None:
+                      digests: Mapping[int, Mapping[str, str]], complete: bool = False) -> None:
         """Rewrite ``metrics.csv`` and ``timings.csv`` from the finished rows (loader order), then ``run.json``."""
         import pandas as pd
 
@@ -430,6 +519,7 @@ class Pipeline:
             rows=len(rows),
             metrics_sha256=sha256(out / RUN_MARKER),
             timings_sha256=sha256(out / TIMINGS),
+            files={name: digest for index in sorted(digests) for name, digest in digests[index].items()},
         )
 
     def _draw(self, out: Path, names: Sequence[str], files: Sequence[str]) -> None:
@@ -448,6 +538,13 @@ class Pipeline:
         figure.savefig(buffer, format="png", dpi=110)
         plt.close(figure)
         write_atomic(out / "figures" / "barycenters.png", buffer.getvalue())
+
+
+def _count(value: Any, name: str) -> int:
+    """``value`` as a count >= 1 (an int, not a bool); a ValueError naming ``name`` otherwise."""
+    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
 
 
 def _safe(name: str) -> str:
