@@ -5,9 +5,15 @@ Re-parametrize demonstrations by arc length (:func:`spatial_sampling`), align th
 people use (:mod:`lfd.datasets`).
 """
 
-from lfd import metrics, retime
-from lfd.demos import Demo, DemoError, DemoSet
-from lfd.sampling import (
+__version__ = "0.1.0"
+
+from lfd._cache import install_numba_cache  # before any kernel is defined: where numba caches lfd's kernels
+
+install_numba_cache()
+
+from lfd._lazy import lazy_exports  # noqa: E402 - after the cache set-up
+from lfd.demos import Demo, DemoError, DemoSet  # noqa: E402
+from lfd.sampling import (  # noqa: E402
     OptimalDelta,
     PoseSamples,
     SpatialSamples,
@@ -22,7 +28,8 @@ from lfd.sampling import (
     spatial_sampling_batch,
 )
 
-__version__ = "0.1.0"
+# metrics (numba, scipy, multiSyncPy) and retime (scipy.interpolate) load on first use: ``lfd.metrics.rho``
+__getattr__, __dir__, _ = lazy_exports(__name__, {}, submodules=("metrics", "retime"))
 
 __all__ = [
     "Demo",

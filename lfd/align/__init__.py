@@ -12,12 +12,15 @@ class          ``name``                    method
 =============  ==========================  =========================================================
 """
 
-from lfd.align.base import Aligner, Alignment
-from lfd.align.dba import DBA
-from lfd.align.dtan import DTAN
-from lfd.align.dtwgi import DTWGI, RigidMatch, dtw_gi
-from lfd.align.euclidean import Euclidean
-from lfd.align.gmr import GMR
-from lfd.align.softdtw import SoftDTW
+from lfd._lazy import lazy_exports
 
-__all__ = ["DBA", "DTAN", "DTWGI", "GMR", "Aligner", "Alignment", "Euclidean", "RigidMatch", "SoftDTW", "dtw_gi"]
+# each aligner loads with its module (tslearn, scikit-learn, PyTorch) on first use
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "lfd.align.base": ["Aligner", "Alignment"],
+    "lfd.align.dba": ["DBA"],
+    "lfd.align.dtan": ["DTAN"],
+    "lfd.align.dtwgi": ["DTWGI", "RigidMatch", "dtw_gi"],
+    "lfd.align.euclidean": ["Euclidean"],
+    "lfd.align.gmr": ["GMR"],
+    "lfd.align.softdtw": ["SoftDTW"],
+})

@@ -4,35 +4,17 @@ Every loader returns :class:`~lfd.demos.DemoSet` objects (one per shape or symbo
 and the unit. The dataset cards in ``datasets/*.md`` give sources, licences and layouts.
 """
 
-from lfd.datasets.autolab import AUTOLAB_PERIOD, DatasetNotFoundError, load_autolab
-from lfd.datasets.lasa import lasa_shapes, load_lasa
-from lfd.datasets.lerobot_export import barycenter_demo, export_lerobot
-from lfd.datasets.lerobot_import import load_lerobot
-from lfd.datasets.recordings import load_recordings
-from lfd.datasets.rosbag import BagError, load_rosbag
-from lfd.datasets.synthetic import (
-    ORIENTATION_PATHS,
-    SYNTHETIC_PATHS,
-    make_comanipulation,
-    make_path_sets,
-    true_orientation,
-)
+from lfd._lazy import lazy_exports
 
-__all__ = [
-    "AUTOLAB_PERIOD",
-    "ORIENTATION_PATHS",
-    "SYNTHETIC_PATHS",
-    "BagError",
-    "DatasetNotFoundError",
-    "barycenter_demo",
-    "export_lerobot",
-    "lasa_shapes",
-    "load_autolab",
-    "load_lasa",
-    "load_lerobot",
-    "load_recordings",
-    "load_rosbag",
-    "make_comanipulation",
-    "make_path_sets",
-    "true_orientation",
-]
+# each loader loads with its module (scipy.io, rosbags, lerobot, pandas) on first use
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "lfd.datasets.autolab": ["AUTOLAB_PERIOD", "DatasetNotFoundError", "load_autolab"],
+    "lfd.datasets.lasa": ["lasa_shapes", "load_lasa"],
+    "lfd.datasets.lerobot_export": ["barycenter_demo", "export_lerobot"],
+    "lfd.datasets.lerobot_import": ["load_lerobot"],
+    "lfd.datasets.recordings": ["load_recordings"],
+    "lfd.datasets.rosbag": ["BagError", "load_rosbag"],
+    "lfd.datasets.synthetic": [
+        "ORIENTATION_PATHS", "SYNTHETIC_PATHS", "make_comanipulation", "make_path_sets", "true_orientation",
+    ],
+})

@@ -12,7 +12,6 @@ import math
 
 import numba
 import numpy as np
-from scipy.spatial.distance import directed_hausdorff
 
 __all__ = ["dtw_score", "hausdorff"]
 
@@ -49,6 +48,8 @@ def hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     float
         ``max(sup_a inf_b |a - b|, sup_b inf_a |a - b|)``, in the unit of the points.
     """
+    from scipy.spatial.distance import directed_hausdorff  # scipy.spatial loads with the first Hausdorff distance
+
     a, b = _pair(a, b, "hausdorff")
     return float(max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0]))
 

@@ -4,31 +4,13 @@ Stages are plain classes built from plain parameters; Hydra builds them from ``c
 (the one place that turns a ``_target_`` into an object), and :class:`Pipeline` runs them.
 """
 
-from lfd.pipeline.instantiate import TargetNotAllowed, instantiate
-from lfd.pipeline.load import LoadAutolab, LoadLasa, LoadLerobot, LoadRecordings, LoadRosbag, LoadSynthetic
-from lfd.pipeline.measure import AlignmentMetrics, OrientationMetrics, RunTimes
-from lfd.pipeline.resample import NoResample, OptimalSpatialResample, SpatialResample, TimeResample
-from lfd.pipeline.runner import GroupResult, OutputExists, Pipeline, ResumeMismatch, refuse_existing_run
+from lfd._lazy import lazy_exports
 
-__all__ = [
-    "AlignmentMetrics",
-    "GroupResult",
-    "LoadAutolab",
-    "LoadLasa",
-    "LoadLerobot",
-    "LoadRecordings",
-    "LoadRosbag",
-    "LoadSynthetic",
-    "NoResample",
-    "OptimalSpatialResample",
-    "OrientationMetrics",
-    "OutputExists",
-    "Pipeline",
-    "RunTimes",
-    "SpatialResample",
-    "TargetNotAllowed",
-    "TimeResample",
-    "instantiate",
-    "ResumeMismatch",
-    "refuse_existing_run",
-]
+# each stage loads with its module on first use
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "lfd.pipeline.instantiate": ["TargetNotAllowed", "instantiate"],
+    "lfd.pipeline.load": ["LoadAutolab", "LoadLasa", "LoadLerobot", "LoadRecordings", "LoadRosbag", "LoadSynthetic"],
+    "lfd.pipeline.measure": ["AlignmentMetrics", "OrientationMetrics", "RunTimes"],
+    "lfd.pipeline.resample": ["NoResample", "OptimalSpatialResample", "SpatialResample", "TimeResample"],
+    "lfd.pipeline.runner": ["GroupResult", "OutputExists", "Pipeline", "ResumeMismatch", "refuse_existing_run"],
+})

@@ -1,6 +1,9 @@
 """Reports from run outputs: tables (mean +- std beside the paper's numbers), figures, and the Markdown report."""
 
-from lfd.report.markdown import write_report
-from lfd.report.runs import read_runs
+from lfd._lazy import lazy_exports
 
-__all__ = ["read_runs", "write_report"]
+# pandas and matplotlib load with the report on first use
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "lfd.report.markdown": ["write_report"],
+    "lfd.report.runs": ["read_runs"],
+})

@@ -8,7 +8,6 @@ synchrony metrics and the LeRobot writer need.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation, Slerp
 
 from lfd.demos import Demo, DemoError
 
@@ -38,6 +37,8 @@ def _slerp(grid: np.ndarray, knots: np.ndarray, q: np.ndarray | None) -> np.ndar
     """Orientations ``q`` (n, 4) slerped at ``grid`` between strictly increasing ``knots``; None stays None."""
     if q is None:
         return None
+    from scipy.spatial.transform import Rotation, Slerp  # scipy.spatial loads with the first orientation
+
     return Slerp(knots, Rotation.from_quat(q))(np.clip(grid, knots[0], knots[-1])).as_quat()
 
 
