@@ -10,9 +10,11 @@ traceback unless ``LFD_DEBUG=1``, and exit with one of these codes:
 
 ==== =======================================================================================================
 0    every group of every job succeeded (``lfd-report``, ``lfd-export``: the report or dataset was written)
-1    the run finished but some groups or jobs failed (their errors are in ``metrics.csv`` and the report)
+1    the run finished but some groups or jobs failed (their errors are in ``metrics.csv`` and the report), or
+     stopped after some groups because a file could not be written (a full disk: the file is named); for
+     ``lfd-report``: the report is partial (runs incomplete or missing, or files left out: named on stderr)
 2    the configuration or the input is wrong (a bad override or value, a missing or empty dataset, a folder
-     that already holds a run); nothing was run
+     that already holds a run or is in use, a resume with other overrides); nothing was run
 3    an unexpected error (a bug: ``LFD_DEBUG=1`` shows the traceback)
 130  interrupted by SIGINT (Ctrl-C); 143: by SIGTERM. Every worker is stopped, the folder can be resumed.
 ==== =======================================================================================================
@@ -79,9 +81,9 @@ def run_command(program: str, function: Callable[[], int | None]) -> None:
         code = function()
     except SystemExit:
         raise
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as interrupt:
         print(f"{program}: interrupted", file=sys.stderr)
-        code = 128 + signal.SIGINT
+        code = 128 + getattr(interrupt, "signal", signal.SIGINT)
     except Exception as error:  # noqa: BLE001 - every error reaches the user as a line, never as a traceback
         code = _report_error(program, error)
     sys.exit(code or EXIT_OK)
@@ -108,6 +110,8 @@ class _Session:
     resume: str = ""  # the command that finishes the run
     jobs: int | None = None  # a sweep's expected jobs
     outcome: int | None = None  # a single run's exit code, set by its task
+    lock: Path | None = None  # the folder's lock, held by the main process until it exits
+    created: bool = False  # the main process created the folder (removed again when left empty)
 
 
 _SESSION = _Session()
@@ -115,6 +119,12 @@ _SESSION = _Session()
 
 def _is_resume(override: str) -> bool:
     return override.lstrip("+~").split("=", 1)[0] == "resume"
+
+
+def _is_how(override: str) -> bool:
+    """``resume`` and ``runner.*``: how a run is made, not what it computes (left out of records and comparisons)."""
+    key = override.lstrip("+~").split("=", 1)[0]
+    return key == "resume" or key.startswith("runner.")
 
 
 def _resume_command(config, multirun: bool, folder: Path) -> str:
@@ -141,6 +151,130 @@ def _refuse(message: str) -> None:
     raise SystemExit(EXIT_USAGE)
 
 
+def _take_lock(folder: Path) -> None:
+    """Hold ``FOLDER/.lfd-lock`` until this process exits: a second ``lfd`` in the folder is refused."""
+    from lfd.lock import Locked, acquire
+
+    _SESSION.created = not folder.exists()
+    folder.mkdir(parents=True, exist_ok=True)
+    lock = folder / ".lfd-lock"
+    try:
+        acquire(lock, f"another lfd (PID {{pid}}) is running in {folder}; wait until it ends (its lock is {lock})")
+    except Locked as error:
+        _refuse(str(error))
+    _SESSION.lock = lock
+
+
+def _let_go() -> None:
+    """Release the folder's lock; remove the folder if this process created it and left it empty."""
+    from lfd.lock import release
+
+    if _SESSION.lock is None:
+        return
+    release(_SESSION.lock)
+    if _SESSION.created:
+        try:
+            _SESSION.lock.parent.rmdir()
+        except OSError:
+            pass
+    _SESSION.lock = None
+
+
+def _what(overrides) -> list[str]:
+    """The overrides that say what a run computes (no ``resume``, no ``runner.*``), sorted."""
+    return sorted(str(item) for item in overrides if not _is_how(str(item)))
+
+
+def _task_config(config):
+    """The job's config without its ``hydra`` node (what the task function gets)."""
+    from omegaconf import OmegaConf
+
+    return OmegaConf.masked_copy(config, [key for key in config if key != "hydra"])
+
+
+def _check_single_resume(config, folder: Path) -> None:
+    """Refuse a resume whose overrides or configuration differ from the run in ``folder`` (before Hydra writes)."""
+    from omegaconf import OmegaConf
+
+    from lfd.pipeline.runner import read_state
+
+    state = read_state(folder)
+    if state is None or state.get("state") == "refused":
+        return
+    record = folder / ".hydra" / "overrides.yaml"
+    old = _what(OmegaConf.load(record)) if record.is_file() else None
+    new = _what(config.hydra.overrides.task)
+    if old is not None and old != new:
+        _refuse(f"{folder} holds a run of other overrides ({' '.join(old) or 'none'}); resume it with those, not "
+                f"{' '.join(new) or 'none'}; nothing was changed")
+    if state.get("signature") not in (None, _signature(_task_config(config))):
+        _refuse(f"{folder} holds a run of another configuration (conf/ changed since?); resume it with the config "
+                "it was started with; nothing was changed")
+
+
+def _check_stages(config) -> None:
+    """The parameter checks :func:`lfd.pipeline.instantiate` makes, on every stage node of a job's config."""
+    from lfd.pipeline.instantiate import check_parameters
+
+    for key in ("dataset", "resample", "align"):
+        if config.get(key) is not None:
+            check_parameters(config[key], key)
+    for name, node in (config.get("metrics") or {}).items():
+        if node is not None:
+            check_parameters(node, f"metrics.{name}")
+
+
+def _check_jobs(config, folder: Path, resume: bool) -> None:
+    """Before any job runs: refuse a sweep whose jobs differ from the sweep it resumes, or any job whose config
+    is bad (an override Hydra cannot apply, a value every group would fail with), or a job folder of another
+    configuration."""
+    from hydra import compose
+    from omegaconf import OmegaConf
+
+    from lfd.pipeline.instantiate import check_runner
+    from lfd.pipeline.runner import read_state
+    from lfd.report.runs import sweep_jobs
+
+    jobs = sweep_jobs(config)
+    if jobs is None:  # another sweeper: its jobs are its own
+        return
+    record = folder / "multirun.yaml"
+    if resume and record.is_file():
+        try:
+            old = sweep_jobs(OmegaConf.load(record))
+        except Exception as error:  # noqa: BLE001 - a record that cannot be read cannot be resumed
+            _refuse(f"{record} cannot be read ({type(error).__name__}); this sweep cannot be resumed")
+        if old is not None and [_what(job) for job in old] != [_what(job) for job in jobs]:
+            different = next((number for number, (a, b) in enumerate(zip(old, jobs)) if _what(a) != _what(b)),
+                             min(len(old), len(jobs)))
+            was = " ".join(_what(old[different])) if different < len(old) else "no job"
+            now = " ".join(_what(jobs[different])) if different < len(jobs) else "no job"
+            _refuse(f"{folder} holds a sweep of {len(old)} jobs of other overrides (job {different} was: {was}; now: "
+                    f"{now}); "
+                    "resume it with the overrides it was started with; nothing was changed")
+    numbered = str(OmegaConf.to_container(config.hydra.sweep, resolve=False).get("subdir")) == "${hydra.job.num}"
+    for number, job in enumerate(jobs):
+        where = f"job {number} ({' '.join(_what(job)) or 'no overrides'})"
+        try:
+            task = compose(config_name="config", overrides=list(job))
+        except Exception as error:  # noqa: BLE001 - Hydra's refusal of an override, told as one line
+            lines = _explain_overrides(list(job)) or [_first_line(str(error))]
+            _refuse(f"{where}: {lines[0]}; nothing was run")
+        try:
+            check_runner(task.get("runner"))
+            _check_stages(task)
+        except ValueError as error:
+            _refuse(f"{where}: {_message(error)}; nothing was run")
+        if resume and numbered:
+            try:
+                state = read_state(folder / str(number))
+            except ValueError as error:
+                _refuse(f"{error}; nothing was run")
+            if state is not None and state.get("signature") not in (None, _signature(task)):
+                _refuse(f"{folder / str(number)} holds a run of another configuration than {where}; resume it with "
+                        "the config it was started with; nothing was changed")
+
+
 class RunGuard(Callback):
     """Check the output folder before Hydra writes anything; note what the main process needs on an interrupt.
 
@@ -150,27 +284,45 @@ class RunGuard(Callback):
     """
 
     def on_run_start(self, config, **kwargs) -> None:
+        _STDERR.release()
         folder = Path(config.hydra.run.dir).absolute()
         for sweep in (folder, folder.parent):
             if (sweep / "multirun.yaml").exists():
                 _refuse(f"{sweep} is a sweep folder (multirun.yaml); a single run cannot go into it: choose another "
                         "hydra.run.dir")
+        _take_lock(folder)
         if not config.get("resume") and _holds_run(folder):
             _refuse(f"output folder {folder} already holds a run; runs are never overwritten: finish it with "
                     f"resume=true, or choose another hydra.run.dir")
+        from lfd.pipeline.instantiate import check_runner
+
+        try:
+            if config.get("resume"):
+                _check_single_resume(config, folder)
+            check_runner(config.get("runner"))
+        except ValueError as error:
+            _refuse(_message(error))
         _SESSION.mode, _SESSION.folder = "run", folder
         _SESSION.resume = _resume_command(config, False, folder)
 
     def on_multirun_start(self, config, **kwargs) -> None:
         from lfd.report.runs import sweep_jobs
 
+        _STDERR.release()
         folder = Path(config.hydra.sweep.dir).absolute()
         if (folder / "metrics.csv").exists() or (folder / "run.json").exists() or (folder / ".hydra").is_dir():
             _refuse(f"{folder} holds a single run; a sweep cannot go into it: choose another hydra.sweep.dir")
+        _take_lock(folder)
         if not config.get("resume") and folder.is_dir():
             if any(_holds_run(job) for job in folder.iterdir() if job.is_dir()):
                 _refuse(f"sweep folder {folder} already holds a sweep; runs are never overwritten: finish it with "
                         "resume=true, or choose another hydra.sweep.dir")
+        launcher_jobs = (config.hydra.get("launcher") or {}).get("n_jobs")
+        if launcher_jobs is not None and (isinstance(launcher_jobs, bool) or not isinstance(launcher_jobs, int)
+                                          or launcher_jobs == 0):
+            _refuse(f"hydra.launcher.n_jobs={launcher_jobs}: must be an integer >= 1 (or negative: all cores but "
+                    "|n_jobs| - 1); nothing was run")
+        _check_jobs(config, folder, bool(config.get("resume")))
         jobs = sweep_jobs(config)
         _SESSION.mode, _SESSION.folder, _SESSION.jobs = "multirun", folder, None if jobs is None else len(jobs)
         _SESSION.resume = _resume_command(config, True, folder)
@@ -201,7 +353,9 @@ def build_pipeline(config, tags: dict | None = None, method: str | None = None):
         A parameter no group could run with, or a stage that refused its parameters; the message names the key.
     """
     from lfd.pipeline import Pipeline, instantiate
+    from lfd.pipeline.instantiate import check_runner
 
+    check_runner(config.get("runner"))
     prefixes = list(config.get("allowed_targets") or [])
 
     def build(node, key):
@@ -248,22 +402,30 @@ def _task(config) -> int:
     from hydra.core.hydra_config import HydraConfig
 
     from lfd.pipeline import OutputExists, ResumeMismatch
-    from lfd.pipeline.runner import read_state, write_state
+    from lfd.pipeline.runner import WriteError, die_with_parent, read_state, write_state
 
+    main_pid = os.environ.get("LFD_MAIN_PID", "")
+    if main_pid.isdigit() and os.getpid() != int(main_pid) and os.getppid() == int(main_pid):
+        die_with_parent(int(main_pid))  # a launcher's worker (joblib): it ends with lfd's main process, even killed
     if _debug():
         logging.getLogger("lfd").setLevel(logging.DEBUG)
     runtime = HydraConfig.get()
     out = Path(runtime.runtime.output_dir)
-    overrides = " ".join(item for item in runtime.overrides.task if not _is_resume(item))
+    overrides = " ".join(item for item in runtime.overrides.task if not _is_how(item))
     try:
-        pipeline = build_pipeline(config, tags={"overrides": overrides}, method=runtime.runtime.choices.get("align"))
+        choice = runtime.runtime.choices.get("align")  # the paper's settings of a method (gmr_paper) go by its name
+        method = choice.removesuffix("_paper") if choice else choice
+        pipeline = build_pipeline(config, tags={"overrides": overrides}, method=method)
         results = pipeline.run(out, resume=bool(config.get("resume")), signature=_signature(config))
     except Exception as error:  # noqa: BLE001 - the user sees one line; the folder says why it stopped
         code = _report_error("lfd", error)
         if not isinstance(error, OutputExists | ResumeMismatch):
             try:
-                if read_state(out) is None:  # a start that failed before any work: it does not block a rerun
+                state = read_state(out)
+                if state is None:  # a start that failed before any work: it does not block a rerun
                     write_state(out, state="refused", error=_message(error), overrides=overrides)
+                elif isinstance(error, WriteError) and state.get("done"):
+                    code = EXIT_FAILED  # some groups are saved: free space and resume
             except (OSError, ValueError):
                 pass
         _SESSION.outcome = code
@@ -343,34 +505,124 @@ def _on_signal(number: int, frame) -> None:
     else:
         line = "interrupted before the run started"
     try:
+        _let_go()
+        _STDERR.release()
         sys.stdout.flush()
-        print(f"lfd: {line}", file=sys.stderr, flush=True)
+        # at the start of a line: a progress bar (ours or a worker's) may have left the cursor after it
+        print(f"\nlfd: {line}" if _SESSION.mode else f"lfd: {line}", file=sys.stderr, flush=True)
     finally:
         os._exit(128 + number)
 
 
-def _explain_overrides(arguments: list[str]) -> None:
-    """After Hydra refused an override, list the keys or choices that exist near the misspelt one."""
+class _HeldStderr:
+    """``sys.stderr`` until a run starts: held back, so that Hydra's refusal of the command line can be told in one
+    or two lines instead of its own; written out as soon as the run starts (or the command ends otherwise)."""
+
+    def __init__(self, stream) -> None:
+        self.stream, self.held, self.holding = stream, [], False
+
+    def hold(self) -> None:
+        self.stream, self.holding = sys.stderr, True
+        sys.stderr = self
+
+    def release(self) -> None:
+        """Write what was held and pass everything through from now on."""
+        if self.holding:
+            self.holding = False
+            sys.stderr = self.stream
+            self.stream.write("".join(self.held))
+            self.stream.flush()
+        self.held = []
+
+    def drop(self) -> str:
+        """Stop holding; the held text (not written)."""
+        text = "".join(self.held)
+        self.held, self.holding = [], False
+        sys.stderr = self.stream
+        return text
+
+    def write(self, text: str) -> int:
+        if not self.holding:
+            return self.stream.write(text)
+        self.held.append(text)
+        return len(text)
+
+    def flush(self) -> None:
+        if not self.holding:
+            self.stream.flush()
+
+    def __getattr__(self, name):
+        return getattr(self.stream, name)
+
+
+_STDERR = _HeldStderr(sys.stderr)
+
+
+def _first_line(text: str) -> str:
+    lines = [line.strip() for line in text.splitlines() if line.strip() and not line.startswith("Set the environment")]
+    return lines[0] if lines else "the command line was refused"
+
+
+def _explain_overrides(arguments: list[str]) -> list[str]:
+    """Why Hydra refused ``arguments``, as lines naming the override: a group choice or a key that does not exist,
+    with the nearest existing one. Empty when no override is at fault this way."""
     from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
     from omegaconf import OmegaConf
 
-    choices = [argument for argument in arguments if "=" in argument and "." not in argument.split("=")[0]]
-    keys = [argument.split("=")[0].lstrip("+~") for argument in arguments if "=" in argument]
-    try:
-        with initialize_config_dir(config_dir=str(conf_dir()), version_base="1.3"):
-            config = compose("config", overrides=[c for c in choices if not c.startswith("hydra")])
-    except Exception:  # noqa: BLE001 - a bad group choice: Hydra already listed the options
-        return
-    for key in keys:
-        if "." not in key or key.startswith("hydra."):
+    root = conf_dir()
+    pairs = [argument.lstrip("+~").split("=", 1) for argument in arguments if "=" in argument]
+    lines, choices = [], []
+    for key, value in pairs:
+        if "." in key or key.startswith("hydra") or "@" in key:
             continue
-        parent, leaf = key.rsplit(".", 1)
-        node = OmegaConf.select(config, parent)
+        if (root / key).is_dir():  # a config group: every value of a sweep must be one of its files
+            options = sorted(file.stem for file in (root / key).glob("*.yaml"))
+            for option in value.split(","):
+                if option not in options and option != "null":
+                    close = difflib.get_close_matches(option, options, n=1)
+                    hint = f"; did you mean '{key}={close[0]}'?" if close else ""
+                    lines.append(f"{key}={option}: no such {key} in conf/{key}/{hint} (options: {', '.join(options)})")
+            choices.append(f"{key}={value.split(',')[0]}")
+    if lines:
+        return lines
+    try:
+        if GlobalHydra.instance().is_initialized():
+            config = compose("config", overrides=choices)
+        else:
+            with initialize_config_dir(config_dir=str(root), version_base="1.3"):
+                config = compose("config", overrides=choices)
+    except Exception:  # noqa: BLE001 - no config to compare the keys with
+        return lines
+    for key, _ in pairs:
+        if key.startswith("hydra") or "@" in key:
+            continue
+        parent, _, leaf = key.rpartition(".")
+        node = OmegaConf.select(config, parent) if parent else config
         if node is not None and OmegaConf.is_dict(node) and leaf not in node:
-            known = [name for name in node if not str(name).startswith("_")]
+            known = [str(name) for name in node if not str(name).startswith("_")]
             close = difflib.get_close_matches(leaf, known, n=1)
-            hint = f" Did you mean '{parent}.{close[0]}'?" if close else ""
-            print(f"lfd: '{parent}' has no key '{leaf}'; its keys are: {', '.join(known)}.{hint}", file=sys.stderr)
+            where = f"'{parent}' has" if parent else "the config has"
+            hint = f"; did you mean '{parent + '.' if parent else ''}{close[0]}'?" if close else ""
+            lines.append(f"{where} no key '{leaf}'{hint} (its keys: {', '.join(known)})")
+    return lines
+
+
+def _exit(code: int) -> None:
+    """End the main process now: flush, stop the workers left idle, and skip the interpreter's seconds-long
+    shutdown, during which a signal would find no handler."""
+    import logging
+
+    _let_go()
+    _STDERR.release()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    logging.shutdown()
+    _stop_workers()
+    os._exit(code)
 
 
 def main() -> None:
@@ -379,38 +631,47 @@ def main() -> None:
     Exits with the module's codes: 0 all groups succeeded, 1 some failed, 2 config or input error, 3 a bug, 130 / 143
     interrupted.
     """
+    signal.signal(signal.SIGINT, _on_signal)  # first: a signal during the imports below gets its line and code too
+    signal.signal(signal.SIGTERM, _on_signal)
+    os.environ["LFD_MAIN_PID"] = str(os.getpid())  # the launcher's workers end with this process (see _task)
     import hydra
 
     if _debug():
         os.environ.setdefault("HYDRA_FULL_ERROR", "1")
-    signal.signal(signal.SIGINT, _on_signal)
-    signal.signal(signal.SIGTERM, _on_signal)
+    else:
+        _STDERR.hold()
     app = hydra.main(config_path=str(conf_dir()), config_name="config", version_base="1.3")(_task)
+    code = EXIT_OK
     try:
         app()
     except SystemExit as exit_:
         if exit_.code in (0, None):
             pass
         elif exit_.code == 1 and _SESSION.mode == "":  # Hydra refused the command line, before any run started
-            _explain_overrides([argument for argument in sys.argv[1:] if not argument.startswith("-")])
-            sys.exit(EXIT_USAGE)
+            held = _STDERR.drop()
+            lines = _explain_overrides([argument for argument in sys.argv[1:] if not argument.startswith("-")])
+            for line in (lines or [_first_line(held)])[:2]:
+                print(f"lfd: {line}", file=sys.stderr)
+            _exit(EXIT_USAGE)
         elif exit_.code == 1:  # an error Hydra reported after the run started: a job crashed
-            sys.exit(EXIT_INTERNAL)
+            _exit(EXIT_INTERNAL)
         else:
-            raise
+            _exit(exit_.code if isinstance(exit_.code, int) else EXIT_USAGE)
     except Exception:  # noqa: BLE001 - only with LFD_DEBUG (HYDRA_FULL_ERROR): Hydra raised instead of exiting
         traceback.print_exc()
-        sys.exit(EXIT_USAGE if _SESSION.mode == "" else EXIT_INTERNAL)
+        _exit(EXIT_USAGE if _SESSION.mode == "" else EXIT_INTERNAL)
     if _SESSION.mode == "multirun" and _SESSION.folder is not None:
-        sys.exit(_sweep_outcome(_SESSION.folder))
-    sys.exit(_SESSION.outcome or EXIT_OK)
+        code = _sweep_outcome(_SESSION.folder)
+    else:
+        code = _SESSION.outcome or EXIT_OK
+    _exit(code)
 
 
 def report_main(argv: list[str] | None = None) -> None:
     """``lfd-report PATH [--out FOLDER]``: a Markdown report of a run or multirun folder.
 
-    Exits 0 when the report is written (also for an incomplete sweep: the report lists what is missing), 2 when
-    ``PATH`` holds no run.
+    Exits 0 when the report is written and complete; 1 when it is written but partial (a run incomplete or
+    missing, a file left out: each is named on stderr); 2 when ``PATH`` holds no run.
     """
     import argparse
 
@@ -423,22 +684,40 @@ def report_main(argv: list[str] | None = None) -> None:
     arguments = parser.parse_args(argv)
 
     def report() -> int:
-        from lfd.report.runs import completeness
+        from lfd.report.runs import read_runs
 
         written = write_report(arguments.path, out=arguments.out, title=arguments.title)
         print(f"lfd-report: wrote {written}")
-        status = completeness(arguments.path)
-        if not status.complete:
-            counts = ", ".join(f"{status.count(state)} {state}" for state in ("incomplete", "missing", "refused")
-                               if status.count(state))
-            print(f"lfd-report: not every run is complete ({counts}); see its Run status", file=sys.stderr)
-        return EXIT_OK
+        status = read_runs(arguments.path).attrs["completeness"]  # with the tables' own checks
+        if status.complete:
+            return EXIT_OK
+        counts = ", ".join(f"{status.count(state)} {state}" for state in ("incomplete", "missing", "refused")
+                           if status.count(state))
+        if counts:
+            print(f"lfd-report: partial report: not every run is complete ({counts}); see its Run status",
+                  file=sys.stderr)
+        for problem in status.problems:
+            print(f"lfd-report: partial report: left out {problem}", file=sys.stderr)
+        return EXIT_FAILED
 
     run_command("lfd-report", report)
 
 
 def export_main(argv: list[str] | None = None) -> None:
     """``lfd-export``: write demonstrations as a LeRobot dataset (see :mod:`lfd.datasets.lerobot_export`)."""
+    signal.signal(signal.SIGTERM, _raise_interrupt)  # as Ctrl-C: the export removes its lock and partial folder
     from lfd.datasets.lerobot_export import export_main as export
 
     run_command("lfd-export", lambda: export(argv))
+
+
+class _Interrupted(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, so that its clean-up runs as for Ctrl-C."""
+
+    signal = signal.SIGTERM
+
+
+def _raise_interrupt(number: int, frame) -> None:
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # one clean-up, not interrupted by a second signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    raise _Interrupted

@@ -28,11 +28,11 @@ sampled data are not, so re-time them first (:func:`lfd.retime.retime_set`) or r
 Safe writing: the export writes into a hidden sibling folder ``.<target>.lfd-partial-*`` and renames it into place
 once ``finalize()`` has run; a failure or an interrupt removes that folder. ``overwrite=True`` replaces only a LeRobot
 dataset (a folder holding ``meta/info.json``) or an empty folder, anything else is refused and nothing is deleted,
-and the old dataset is replaced only by a complete one. A lock file ``.<target>.lfd-lock`` holding the writer's PID and
-start time (:mod:`lfd.lock`) refuses a second export to the same target while one runs. A process killed outright (SIGKILL) may leave a partial
-folder and its lock behind, never a partial target: the next export to that target (also one that is then refused)
-removes them, and puts back a previous dataset that the kill left inside it (a kill between the two renames of an
-overwrite).
+and the old dataset is replaced only by a complete one. A lock file ``.<target>.lfd-lock`` holding the writer's PID
+and start time (:mod:`lfd.lock`) refuses a second export to the same target while one runs. A process killed outright
+(SIGKILL) may leave a partial folder and its lock behind, never a partial target: the next export to that target
+(also one that is then refused) removes them, and puts back a previous dataset that the kill left inside it (a kill
+between the two renames of an overwrite).
 """
 
 from __future__ import annotations
