@@ -108,3 +108,69 @@ def test_a_corrupt_message_names_bag_and_topic(tmp_path, recording, capsys):
     assert err.startswith(f"lfd-export: rosbag {bag}, topic '/ee_pose': a message cannot be read") and \
         err.count("\n") == 1
     assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------------------------ pauses under sensor noise
+
+PAUSE_RATE, PAUSE_REST, HESITATION = 100, 1.0, 0.6
+
+
+def _noisy_recording(seed: int, noise: float):
+    """Three motions (the helix there, back, there; 2 s minimum jerk) between 1 s rests, the second one stopping for
+    0.6 s halfway (a hesitation, inside its demonstration), plus Gaussian noise of ``noise`` m per axis. Returns
+    t (n,), x (n, 3) and the sample intervals [begin, end] of the three motions, hesitation included."""
+    rng = np.random.default_rng(seed)
+    tau = np.linspace(0.0, 1.0, 200)
+    phase = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+    rest, pieces, motions, n = int(PAUSE_REST * PAUSE_RATE), [], [], 0
+    for direction in (1, -1, 1):
+        angle = np.pi * (phase if direction > 0 else 1 - phase)
+        stretch = np.column_stack([0.1 * np.cos(angle), 0.1 * np.sin(angle), 0.05 * angle / np.pi])
+        if direction < 0:
+            stretch = np.concatenate([stretch[:100], np.repeat(stretch[100:101], int(HESITATION * PAUSE_RATE), 0),
+                                      stretch[100:]])
+        pieces += [np.repeat(stretch[:1], rest, 0), stretch]
+        motions.append((n + rest, n + rest + len(stretch) - 1))
+        n += rest + len(stretch)
+    pieces.append(np.repeat(pieces[-1][-1:], rest, 0))
+    x = np.concatenate(pieces)
+    return np.arange(len(x)) / PAUSE_RATE, x + rng.normal(0.0, noise, x.shape), motions
+
+
+@pytest.mark.parametrize("noise", [0.0, 2e-4, 3e-4])
+def test_a_hesitation_stays_inside_its_demonstration_under_noise(noise):
+    """100 seeded recordings each: three demos at the default pause settings, each the whole of one motion."""
+    from lfd.datasets.rosbag import _pause_segments
+
+    defaults = load_rosbag.__kwdefaults__
+    for seed in range(100 if noise else 3):
+        t, x, motions = _noisy_recording(seed, noise)
+        segments = _pause_segments(t, x, defaults["pause_duration"], defaults["pause_distance"], f"seed {seed}")
+        assert len(segments) == 3, (seed, segments)
+        for segment, (begin, end) in zip(segments, motions, strict=True):
+            # the whole motion but its first and last millimetre (0.15 s of the minimum-jerk start and stop)
+            assert segment.start <= begin + 30 and segment.stop - 1 >= end - 30
+            assert segment.start >= begin - PAUSE_RATE // 2 and segment.stop - 1 <= end + PAUSE_RATE // 2
+
+
+def test_noise_too_large_for_the_pause_distance_warns():
+    from lfd.datasets.rosbag import _pause_segments
+
+    t, x, _ = _noisy_recording(0, 3e-3)
+    with pytest.warns(UserWarning, match=r"noisy: sensor noise of about 0\.00[23]\d* per axis is too large for "
+                                         r"pause_distance=0\.001 .* raise pause_distance to"):
+        _pause_segments(t, x, 1.0, 1e-3, "noisy")
+
+
+def test_a_noisy_bag_splits_into_its_three_motions(tmp_path, recording):
+    """Through load_rosbag: the test_rosbag recording with 0.3 mm of noise per axis, default pause settings."""
+    x, stamps, received, motions = recording
+    noisy = x + np.random.default_rng(7).normal(0.0, 3e-4, x.shape)
+    bag = write_bag(tmp_path / "noisy", {"/ee_pose": _messages(_store(2), noisy, stamps)["/ee_pose"]}, received)
+    demos = load_rosbag(bag, "/ee_pose")
+    seconds = (stamps - stamps[0]) / 1e9
+    assert len(demos) == 3
+    for source, (begin, end) in zip(demos.meta["sources"], motions, strict=True):
+        start, stop = source["start"] - stamps[0] / 1e9, source["end"] - stamps[0] / 1e9
+        assert begin - 0.5 <= start <= begin + 0.3 and end - 0.3 <= stop <= end + 0.5
+    assert seconds[-1] > 0

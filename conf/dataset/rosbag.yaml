@@ -8,7 +8,7 @@ frame: null           # /tf only: the parent frame, e.g. world
 child_frame: null     # /tf only: the recorded frame, e.g. tool0
 joints: null          # JointState only: joint names (null: every joint of the first message)
 group_by: pause       # pause | bag | [[start, end], ...] in seconds from the topic's first stamp
-pause_duration: 0.5   # s: a longer stationary interval splits two demonstrations
+pause_duration: 1.0   # s: a longer stationary interval splits two demonstrations (a shorter hesitation does not)
 pause_distance: 0.001 # in the data's unit: less motion than this counts as stationary
 stamps: header        # header | receive
 orientation: false    # true keeps pose/TF/odometry orientations as q (pose SS needs resample lam)

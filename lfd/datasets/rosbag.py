@@ -25,15 +25,17 @@ or ``"mixed"`` for a folder of bags that differ.
 Demonstrations are split by bag file (one bag, or a folder of bags), then within each bag by a list of
 ``(start, end)`` times or by pauses. A pause is found on the arc length, as spatial sampling sees it: the path is
 sampled every ``pause_distance``, and a step that takes longer than ``pause_duration`` seconds is a stationary
-interval. Sensor noise at rest makes single spatial samples around the rest point; a stretch between two pauses
-counts as motion only when it moves more than ``2 * pause_distance`` from the rest where it starts, so that such
-noise neither cuts a pause into two nor becomes a demonstration of its own.
+interval (default: a second; a shorter hesitation stays inside its demonstration). Gaussian sensor noise would add
+arc length at rest; the positions the detector sees are averaged over as many samples as bring a robust estimate of
+the noise well below ``pause_distance`` (none for clean data), so that noise neither cuts a pause into two nor
+becomes a demonstration of its own.
 
 Every check runs before any demonstration is built, and each error names the bag, the topic and the problem.
 """
 
 from __future__ import annotations
 
+import math
 import operator
 import os
 import warnings
@@ -335,30 +337,78 @@ def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str, stamps
 # ------------------------------------------------------------------------------------------------------ splitting
 
 
+def _noise_std(x: np.ndarray) -> float:
+    """A robust estimate of white sensor noise, per axis (the largest axis), in the unit of ``x``.
+
+    From second differences: at rest they are ``n[i+1] - 2 n[i] + n[i-1]``, of std ``sqrt(6) sigma``, whose median
+    absolute value is ``0.6745 sqrt(6) sigma``; a smooth motion adds only ``a dt^2`` to them, and the median ignores
+    the few samples where it turns sharply.
+    """
+    if len(x) < 3:
+        return 0.0
+    second = np.abs(np.diff(x, 2, axis=0))
+    return float(np.median(second, axis=0).max()) / (0.6744897501960817 * np.sqrt(6.0))
+
+
 def _pause_segments(t: np.ndarray, x: np.ndarray, duration: float, distance: float, label: str) -> list[slice]:
     """The moving stretches of a recording between stationary intervals longer than ``duration`` seconds.
 
-    The path is spatially sampled every ``distance``; a step between consecutive points that takes longer than
-    ``duration`` is a pause. A stretch starts at the last sample before the path has moved ``distance`` away from the
-    rest before it, and ends at the first sample of the rest after it; stretches shorter than two steps (noise) are
-    dropped.
+    The path is spatially sampled every ``distance``; where its points stay within ``2 distance`` of one of them for
+    longer than ``duration`` (a single step that long, or several around a rest), that is a pause. A stretch ends at
+    the first sample within ``distance`` of the rest (the median position during the pause) and starts at the last
+    such sample of the rest before it; stretches shorter than two steps are dropped.
+
+    Sensor noise would make single spatial samples at rest (a noisy sample ``distance`` away from the last one),
+    which cut a pause into steps shorter than ``duration`` or become stretches of their own. So the positions that
+    SS sees are first averaged over ``n`` samples, ``n`` the least that brings the noise (:func:`_noise_std`,
+    ``sigma``) six standard deviations of a difference below ``distance``: ``n >= 72 sigma^2 / distance^2`` (at
+    most a quarter of ``duration``, with a warning beyond). Noise-free recordings (``n = 1``) are not changed; the
+    stretches are cut from the recorded samples either way.
     """
+    from scipy.ndimage import uniform_filter1d
+
     from lfd.sampling import spatial_sampling
 
     if np.linalg.norm(np.diff(x, axis=0), axis=1).sum() < distance:
         return []
-    points = spatial_sampling(t, x, distance, label=label).t
-    bounds = np.concatenate([points, [t[-1]]])
-    gaps = np.flatnonzero(np.diff(bounds) > duration)  # a pause from bounds[g] to bounds[g + 1]
-    segments, start_time, start_step = [], None, 0
-    for gap in [*gaps, None]:
-        end_step = len(points) - 1 if gap is None else int(gap)
+    sigma = _noise_std(x)
+    width = max(1, math.ceil(72.0 * sigma**2 / distance**2))
+    widest = max(1, int(0.25 * duration / max(float(np.median(np.diff(t))), 1e-12)))
+    if width > widest:
+        warnings.warn(f"{label}: sensor noise of about {sigma:.3g} per axis is too large for pause_distance="
+                      f"{distance:g} (average of {widest} samples at most within pause_duration / 4); pauses may be "
+                      f"missed or found inside a motion: raise pause_distance to {6 * sigma * np.sqrt(2 / widest):.3g} "
+                      "or more", stacklevel=4)
+        width = widest
+    seen = uniform_filter1d(x, width, axis=0, mode="nearest") if width > 1 else x
+    sampled = spatial_sampling(t, seen, distance, label=label)
+    bounds = np.concatenate([sampled.t, [t[-1]]])
+    where = np.vstack([sampled.x, seen[-1:]])
+    pauses, k = [], 0  # (k, m): the path stays within 2 distance of point k from bounds[k] to bounds[m]
+    while k < len(bounds) - 1:
+        m = k
+        while m + 1 < len(bounds) and np.linalg.norm(where[m + 1] - where[k]) <= 2.0 * distance:
+            m += 1
+        if m > k and bounds[m] - bounds[k] > duration:
+            pauses.append((k, m))
+            k = m
+        else:
+            k += 1
+    segments, start_sample, start_step = [], 0, 0
+    for pause in [*pauses, None]:
+        if pause is None:
+            end_step, stop, go = len(sampled.t) - 1, len(t) - 1, None
+        else:  # the motion stops at the first sample within distance of the rest, resumes after the last one
+            end_step = pause[0]
+            inside = np.arange(np.searchsorted(t, bounds[pause[0]], side="left"),
+                               np.searchsorted(t, bounds[pause[1]], side="right"))
+            rest = np.median(seen[inside], axis=0)
+            near = inside[np.linalg.norm(seen[inside] - rest, axis=1) <= distance]
+            stop, go = (int(near[0]), int(near[-1])) if near.size else (int(inside[0]), int(inside[-1]))
         if end_step - start_step >= 2:
-            first = 0 if start_time is None else int(np.searchsorted(t, start_time, side="right")) - 1
-            last = len(t) - 1 if gap is None else int(np.searchsorted(t, bounds[gap], side="left"))
-            segments.append(slice(max(first, 0), last + 1))
-        if gap is not None:
-            start_time, start_step = bounds[gap + 1], int(gap) + 1
+            segments.append(slice(start_sample, stop + 1))
+        if pause is not None:
+            start_sample, start_step = go, pause[1]
     return segments
 
 
@@ -431,7 +481,7 @@ def load_rosbag(
     child_frame: str | None = None,
     joints: Sequence[str] | None = None,
     group_by: str | Sequence[Sequence[float]] = "pause",
-    pause_duration: float = 0.5,
+    pause_duration: float = 1.0,
     pause_distance: float = 1e-3,
     stamps: str = "header",
     orientation: bool = True,
@@ -458,9 +508,11 @@ def load_rosbag(
         How demonstrations are split within each bag: at pauses (a bag without pauses is one demonstration), not at
         all (one per bag), or by time ranges in seconds from the topic's first stamp in each bag.
     pause_duration : float
-        Seconds: a stationary interval longer than this splits two demonstrations.
+        Seconds: a stationary interval longer than this splits two demonstrations; a shorter hesitation stays inside
+        its demonstration.
     pause_distance : float
-        How far the path must move, in the data's unit (m, rad), to count as motion.
+        How far the path must move, in the data's unit (m, rad), to count as motion. Sensor noise is averaged out
+        first (see :func:`_pause_segments`); a warning says when it is too large for this distance.
     stamps : {"header", "receive"}
         Times from the header stamps, or from the bag's receive times. With ``"header"``, a bag whose stamps are
         zero (all or some; for /tf, on any moving edge of the chain) falls back to its receive times, with a warning
