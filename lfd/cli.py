@@ -121,12 +121,6 @@ def _is_resume(override: str) -> bool:
     return override.lstrip("+~").split("=", 1)[0] == "resume"
 
 
-def _is_how(override: str) -> bool:
-    """``resume`` and ``runner.*``: how a run is made, not what it computes (left out of records and comparisons)."""
-    key = override.lstrip("+~").split("=", 1)[0]
-    return key == "resume" or key.startswith("runner.")
-
-
 def _resume_command(config, multirun: bool, folder: Path) -> str:
     task = [item for item in config.hydra.overrides.task if not _is_resume(item)]
     dir_key = "hydra.sweep.dir" if multirun else "hydra.run.dir"
@@ -182,7 +176,9 @@ def _let_go() -> None:
 
 def _what(overrides) -> list[str]:
     """The overrides that say what a run computes (no ``resume``, no ``runner.*``), sorted."""
-    return sorted(str(item) for item in overrides if not _is_how(str(item)))
+    from lfd.report.runs import job_key
+
+    return list(job_key([str(item) for item in overrides]))
 
 
 def _task_config(config):
@@ -411,7 +407,8 @@ def _task(config) -> int:
         logging.getLogger("lfd").setLevel(logging.DEBUG)
     runtime = HydraConfig.get()
     out = Path(runtime.runtime.output_dir)
-    overrides = " ".join(item for item in runtime.overrides.task if not _is_how(item))
+    kept = set(_what(runtime.overrides.task))  # what the run computes: no resume, no runner.*
+    overrides = " ".join(item for item in runtime.overrides.task if item in kept)
     try:
         choice = runtime.runtime.choices.get("align")  # the paper's settings of a method (gmr_paper) go by its name
         method = choice.removesuffix("_paper") if choice else choice

@@ -154,9 +154,7 @@ def test_a_deleted_group_file_makes_resume_run_that_group_again(tmp_path, refere
     assert [result.demos is None for result in results] == [True, False, True]
 
 
-@pytest.mark.parametrize("suffix", [pytest.param(".npz", marks=pytest.mark.xfail(
-    strict=True, reason="bug: a resume counts a group with a truncated .npz as done, then fails on it with "
-    "BadZipFile('File is not a zip file'), naming no file (issue 26, resume trusts the group files)")), ".json"])
+@pytest.mark.parametrize("suffix", [".npz", ".json"])
 def test_a_truncated_group_file_is_run_again_or_named(tmp_path, reference, suffix):
     folder = _copy(reference, tmp_path / "run")
     damaged = folder / "groups" / f"b{suffix}"

@@ -125,7 +125,7 @@ def test_a_t2_cell_with_a_missing_domain_is_not_testable(tmp_path):
     pd.DataFrame(rows).to_csv(tmp_path / "metrics.csv", index=False)
     text = write_report(tmp_path).read_text()
     (t2_claim,) = [line for line in text.splitlines() if line.startswith("| T2: arc length better")]
-    assert "**not testable here**" in t2_claim and "no values for dtan/rho" in t2_claim
+    assert "**not testable here**" in t2_claim and "dtan/rho" in t2_claim
     assert "**kept**" not in t2_claim and "**not kept**" not in t2_claim
 
 

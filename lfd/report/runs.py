@@ -3,8 +3,9 @@
 A folder is a single run (``run.json``, ``metrics.csv``, ``.hydra/``), a sweep (``multirun.yaml`` and one folder per
 job) or a folder holding several of them. The sweep's ``multirun.yaml`` says which jobs there should be (the basic
 sweeper's cross product of its parameters); each run's ``run.json`` says which groups there should be, which are done
-and the row count and SHA-256 of its tables. :func:`read_runs` gives the rows that can be trusted, with a
-:class:`Completeness` that lists the rest; a truncated or changed file is named and left out, never read.
+and the row count and SHA-256 of its tables and of each group's files. :func:`read_runs` gives the rows that can be
+trusted, with a :class:`Completeness` that lists the rest; a truncated or changed file is named and left out, never
+read. A run folder of lfd (with ``groups/``) whose ``run.json`` is gone is named too, and its tables are not read.
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["Completeness", "RunStatus", "completeness", "read_runs", "status_section", "sweep_jobs"]
+__all__ = ["Completeness", "RunStatus", "completeness", "job_key", "read_runs", "status_section", "sweep_jobs"]
 
 #: Columns every table has, also when no row could be read.
 BASE_COLUMNS = ["run", "experiment", "label", "group", "method", "domain", "error"]
@@ -81,6 +82,12 @@ def _strip_resume(overrides: Sequence[str]) -> list[str]:
     return [item for item in overrides if item.lstrip("+~").split("=", 1)[0] != "resume"]
 
 
+def job_key(overrides: Sequence[str]) -> tuple[str, ...]:
+    """What a job computes, as its sorted overrides without ``resume`` and ``runner.*`` (how it is run)."""
+    keys = [(str(item), str(item).lstrip("+~").split("=", 1)[0]) for item in overrides]
+    return tuple(sorted(item for item, key in keys if key != "resume" and not key.startswith("runner.")))
+
+
 def sweep_jobs(config) -> list[list[str]] | None:
     """The override list of every job of a basic-sweeper sweep, in job-number order (None for another sweeper).
 
@@ -140,14 +147,33 @@ def _status(folder: Path, root: Path, problems: list[str]) -> RunStatus:
         problems.append(str(error.args[0]).replace(str(root) + "/", ""))
         return RunStatus(name, "incomplete", overrides, note="unreadable run.json")
     if state is None:
+        if (folder / "metrics.csv").is_file() and (folder / "groups").is_dir():
+            problems.append(f"{_name(folder / 'run.json', root)}: missing (deleted?); the run's tables cannot be "
+                            "checked without it: not read")
+            return RunStatus(name, "incomplete", overrides, note="run.json missing")
         if (folder / "metrics.csv").is_file():
             return RunStatus(name, "unrecorded", overrides, note="no run.json: read as it is")
         return RunStatus(name, "incomplete", overrides, note="started, no group finished")
+    _check_group_files(folder, state, root, problems)
     kind = {"complete": "complete", "refused": "refused"}.get(state.get("state"), "incomplete")
     return RunStatus(
         name, kind, overrides, groups=tuple(state.get("groups") or ()) or None, done=tuple(state.get("done") or ()),
         failed=tuple(state.get("failed") or ()), note=str(state.get("error", "")),
     )
+
+
+def _check_group_files(folder: Path, state: dict, root: Path, problems: list[str]) -> None:
+    """Name every group file (``groups/<g>.json`` / ``.npz``) that is missing or does not match its SHA-256."""
+    from lfd.pipeline.runner import sha256
+
+    for relative, digest in (state.get("files") or {}).items():
+        file = folder / relative
+        where = _name(file, root)
+        if not file.is_file():
+            problems.append(f"{where}: missing (deleted after the run); its group's arrays are left out")
+        elif sha256(file) != digest:
+            problems.append(f"{where}: does not match run.json (changed after the run); the row in metrics.csv is "
+                            "the one the run wrote")
 
 
 def completeness(path: str | Path) -> Completeness:
@@ -174,9 +200,9 @@ def _scan(root: Path) -> tuple[Completeness, list[Path], list[str]]:
             continue
         if jobs is None:
             continue
-        present = {tuple(sorted(_job_overrides(folder) or [])) for folder in folders if folder.parent == sweep}
+        present = {job_key(_job_overrides(folder) or []) for folder in folders if folder.parent == sweep}
         for number, job in enumerate(jobs):
-            if tuple(sorted(job)) not in present:
+            if job_key(job) not in present:
                 where = f"{_name(sweep, root)}/{number}".removeprefix("./")
                 missing.append(RunStatus(where, "missing", " ".join(job), note="not started"))
     runs = tuple(statuses[folder] for folder in folders) + tuple(missing)
@@ -239,6 +265,8 @@ def read_runs(path: str | Path):
             recorded = read_state(folder)
         except ValueError:
             continue  # named by the scan; its tables cannot be checked
+        if recorded is None and (folder / "groups").is_dir():
+            continue  # an lfd run whose run.json is gone: named by the scan
         frame = _table(folder / "metrics.csv", recorded, "metrics_sha256", root, problems)
         if frame is None or frame.empty:
             continue
