@@ -2,7 +2,7 @@
 
 Oracles: folders built here from real runs and records whose state the test sets (so the right answer is known
 before the report reads them), and small tables whose numbers put a claim clearly inside or clearly outside what
-the paper states (Fig. 7b: SS*/GMR "achieved ... lower d_H values" while its d_DTW values "remained comparable";
+the paper states (Fig. 7b: SS*/GMR "achieved ... lower d_H values", "leading to higher d_DTW values";
 Table II: higher rho and snCSD, lower entropy ("lower entropy values indicate synchronized, regular behavior") and
 lower l2 error are better).
 """
@@ -20,7 +20,7 @@ from lfd.demos import Demo, DemoSet
 from lfd.pipeline import Pipeline
 from lfd.pipeline.runner import write_state
 from lfd.report import read_runs, write_report
-from lfd.report.claims import KEPT, NOT_KEPT, f7b_optimal_delta, t2_cell
+from lfd.report.claims import KEPT, NOT_KEPT, f7b_dtw_direction, f7b_finer, t2_cell
 from lfd.report.runs import completeness, status_section
 
 
@@ -102,28 +102,31 @@ def test_an_unreadable_run_json_and_a_job_without_record_are_not_complete(sweep,
 
 
 def _f7b(fixed: tuple[float, float], optimal: tuple[float, float]) -> pd.DataFrame:
-    """Per-demo d_H and d_DTW of SS/GMR and SS*/GMR on two symbols, means ``fixed`` and ``optimal``."""
+    """Per-demo d_H (against the recordings) and d_DTW (against each pipeline's own samples) of SS/GMR and SS*/GMR
+    on two symbols of three demos: each value the mean given times a per-demo factor shared by both pipelines."""
     rows = []
     for label, (hausdorff, dtw) in (("SS/GMR", fixed), ("SS*/GMR", optimal)):
-        for group, scale in (("17", 0.9), ("18", 1.1)):
-            rows += [{"label": label, "group": group, "demo": 0, "metric": "hausdorff_recordings",
-                      "value": hausdorff * scale},
-                     {"label": label, "group": group, "demo": 0, "metric": "dtw_recordings", "value": dtw * scale}]
+        for group in ("17", "18"):
+            for demo, scale in enumerate((0.9, 1.0, 1.1)):
+                rows += [{"label": label, "group": group, "demo": demo, "metric": "hausdorff_recordings",
+                          "value": hausdorff * scale},
+                         {"label": label, "group": group, "demo": demo, "metric": "dtw_own", "value": dtw * scale}]
     return pd.DataFrame(rows)
 
 
-@pytest.mark.parametrize(("ratio", "verdict"), [(1.0, KEPT), (1.3, KEPT), (0.8, KEPT),
-                                                (10.0, NOT_KEPT), (0.1, NOT_KEPT), (0.01, NOT_KEPT)])
-def test_f7b_d_dtw_is_comparable_only_within_its_band_on_both_sides(ratio, verdict):
-    """A much lower d_DTW is as far from "comparable" as a much higher one; d_H is lower in every case."""
-    values = _f7b(fixed=(0.010, 0.50), optimal=(0.008, 0.50 * ratio))
-    result = f7b_optimal_delta(values)
+@pytest.mark.parametrize(("ratio", "verdict"), [(1.3, KEPT), (2.5, KEPT), (0.8, NOT_KEPT), (0.1, NOT_KEPT),
+                                                (0.01, NOT_KEPT)])
+def test_f7b_d_dtw_direction_on_both_sides(ratio, verdict):
+    """The paper: smaller deltas led "to higher d_DTW values": a much lower d_DTW is not that claim."""
+    result = f7b_dtw_direction(_f7b(fixed=(0.010, 0.50), optimal=(0.008, 0.50 * ratio)))
     assert result.verdict == verdict, result.numbers
 
 
-@pytest.mark.parametrize("hausdorff", [0.010, 0.012, 0.05])
-def test_f7b_not_kept_when_d_h_is_not_lower_whatever_d_dtw(hausdorff):
-    assert f7b_optimal_delta(_f7b(fixed=(0.010, 0.50), optimal=(hausdorff, 0.50))).verdict == NOT_KEPT
+@pytest.mark.parametrize(("hausdorff", "verdict"), [(0.008, KEPT), (0.001, KEPT), (0.010, NOT_KEPT),
+                                                    (0.012, NOT_KEPT), (0.05, NOT_KEPT)])
+def test_f7b_d_h_lower_on_both_sides(hausdorff, verdict):
+    result = f7b_finer(_f7b(fixed=(0.010, 0.50), optimal=(hausdorff, 0.60)))
+    assert result.verdict == verdict, result.numbers
 
 
 #: Table II's directions, transcribed from the paper (Sec. IV and its metric definitions).

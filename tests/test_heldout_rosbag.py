@@ -3,7 +3,7 @@ only some carry header stamps.
 
 Bags are written with rosbags' own ROS 2 writer (geometry_msgs/PointStamped), no mocks. Oracles: the samples the test
 wrote, their header stamps and receive times, and the split rule of lfd.datasets.rosbag: the stretch after a pause
-starts at the last sample still within ``pause_distance`` of the rest.
+ends at the first sample within ``pause_distance`` of the rest, and the stretch after it starts at the last such sample.
 """
 
 from __future__ import annotations
@@ -37,8 +37,8 @@ def _write(path, x, stamps, received):
 
 
 def _move_rest_move():
-    """Along x to (0.01, 0, 0) in 0.25 mm steps, 1 s at rest there, then along y in 0.3 mm steps (3-D, metres)."""
-    there = np.column_stack([np.arange(41) * 0.25e-3, np.zeros(41), np.zeros(41)])
+    """Along x to (0.012, 0, 0) in 0.3 mm steps, 1 s at rest there, then along y in 0.3 mm steps (3-D, metres)."""
+    there = np.column_stack([np.arange(41) * 0.3e-3, np.zeros(41), np.zeros(41)])
     rest = np.repeat(there[-1:], RATE, axis=0)
     away = there[-1] + np.column_stack([np.zeros(40), np.arange(1, 41) * 0.3e-3, np.zeros(40)])
     x = np.concatenate([there, rest, away])
@@ -58,13 +58,12 @@ def test_the_stretch_after_a_pause_starts_at_the_last_sample_within_pause_distan
     start = int(after[np.flatnonzero(~within)[0] - 1])  # the last sample before the path leaves the ball
     assert start == first_away + 2  # 0.9 mm from the rest; the next is 1.2 mm away
     np.testing.assert_array_equal(demos[1].x, x[start:])
-    # and the first stretch ends on the rest: its first sample there (the rule's other end)
-    assert np.array_equal(demos[0].x[-1], rest) and len(demos[0].x) <= 41 + 1
-    np.testing.assert_array_equal(demos[0].x[:41], x[:41])
+    # the rule's other end: the first stretch ends at the first sample within pause_distance of the rest
+    end = int(np.flatnonzero(np.linalg.norm(x[:first_away] - rest, axis=1) <= distance)[0])
+    assert end == 37  # 0.9 mm before the rest; the one before is 1.2 mm away
+    np.testing.assert_array_equal(demos[0].x, x[: end + 1])
 
 
-@pytest.mark.xfail(strict=True, reason="bug (issue 23, item 3): one unstamped bag switches every bag of the folder to "
-                   "receive times, and the warning names the folder's first bag")
 def test_a_folder_where_only_some_bags_are_stamped_keeps_each_bags_own_clock(tmp_path):
     """Bag a has header stamps, bag b's are all zero: a keeps its stamps, b alone falls back to receive times."""
     x, _ = _move_rest_move()
