@@ -17,6 +17,7 @@ import numpy as np
 
 import lfd
 from lfd.align import GMR
+from lfd.align.gmr import PAPER
 from lfd.datasets import make_comanipulation
 from lfd.metrics import dtw_score, hausdorff
 
@@ -35,8 +36,8 @@ def main() -> None:
     print(f"{'seed':>4} {'TIME d_H [m]':>13} {'SS d_H [m]':>11} {'TIME d_DTW':>11} {'SS d_DTW':>10}")
     for seed in range(args.seeds):
         demos = make_comanipulation(n_demos=args.n_demos, path=args.path, seed=seed)
-        time_bary = GMR(phase="time").fit(demos).barycenter
-        ss_bary = GMR(phase="arc_length").fit(lfd.sample_set(demos, args.delta)).barycenter
+        time_bary = GMR(phase="time", **PAPER).fit(demos).barycenter
+        ss_bary = GMR(phase="arc_length", **PAPER).fit(lfd.sample_set(demos, args.delta)).barycenter
         row = [hausdorff(time_bary, demos.truth), hausdorff(ss_bary, demos.truth)]
         row += [dtw_score(time_bary, demos.truth), dtw_score(ss_bary, demos.truth)]
         rows.append(row)

@@ -11,7 +11,7 @@ from tslearn.barycenters import dtw_barycenter_averaging, euclidean_barycenter, 
 import lfd
 from lfd.align import DBA, DTWGI, GMR, Euclidean, SoftDTW, dtw_gi
 from lfd.align._grid import common_grid
-from lfd.align.gmr import regress
+from lfd.align.gmr import PAPER, regress
 from lfd.demos import Demo, DemoSet
 from lfd.metrics import hausdorff
 
@@ -228,7 +228,7 @@ def test_gmr_variance_is_the_noise_of_a_linear_skill():
         t = np.linspace(0.0, 1.0, 300)
         xs.append(np.column_stack([2 * t + 1, -t]) + 0.05 * rng.standard_normal((300, 2)))
         ts.append(t)
-    alignment = GMR(phase="time").fit(DemoSet.from_arrays(xs, ts, name="line"))
+    alignment = GMR(phase="time", **PAPER).fit(DemoSet.from_arrays(xs, ts, name="line"))
     grid = alignment.learned["phase_grid"]
     inner = (grid > 0.05) & (grid < 0.95)
     np.testing.assert_allclose(alignment.barycenter[inner], np.column_stack([2 * grid + 1, -grid])[inner], atol=0.02)
@@ -276,7 +276,7 @@ def test_dtw_gmr_rows_and_phase_are_the_authors_construction(ragged):
     rows = _dtw_gmr_rows(ragged, reference)
     mixture = BayesianGaussianMixture(n_components=5, covariance_type="full", init_params="kmeans", max_iter=150,
                                       weight_concentration_prior=0.01, random_state=0).fit(np.vstack(rows))
-    alignment = GMR(phase="dtw", reference=reference).fit(ragged)
+    alignment = GMR(phase="dtw", reference=reference, **PAPER).fit(ragged)
     assert alignment.learned["phase"] == "dtw"
     np.testing.assert_allclose(alignment.learned["means"], mixture.means_, rtol=0, atol=1e-10)
     np.testing.assert_allclose(alignment.learned["weights"], mixture.weights_, rtol=0, atol=1e-10)
@@ -289,7 +289,7 @@ def test_dtw_gmr_rows_and_phase_are_the_authors_construction(ragged):
         expected = np.column_stack([np.interp(grid, row[:, 0], row[:, 1 + d]) for d in range(2)])
         np.testing.assert_allclose(alignment.aligned[k], expected, rtol=0, atol=1e-12)
     # the reference-averaging variant is another construction: one row per reference index, another mixture
-    average = GMR(phase="dtw_average", reference=reference).fit(ragged)
+    average = GMR(phase="dtw_average", reference=reference, **PAPER).fit(ragged)
     assert average.learned["phase"] == "dtw_average"
     assert not np.allclose(average.learned["means"], mixture.means_, atol=1e-6)
 

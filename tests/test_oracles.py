@@ -18,6 +18,7 @@ from sklearn.mixture import BayesianGaussianMixture
 import lfd
 from lfd.align import DTWGI, GMR, dtw_gi
 from lfd.align._grid import common_grid
+from lfd.align.gmr import PAPER
 from lfd.demos import Demo, DemoSet
 from lfd.metrics import entropy, hausdorff, rho, sncsd, synchrony
 from oracles import spatial_sampling as oracle
@@ -180,7 +181,8 @@ def test_gmr_with_five_components_equals_the_conditioning_formula_on_sklearns_mi
         xs.append(np.column_stack([np.cos(3 * u), np.sin(5 * u) * u]) + 0.02 * rng.standard_normal((len(u), 2)))
         ts.append(t)
     # the recordings start at t = 7 s: the phase is normalized time (t - t_0) / (t_N - t_0), not t / t_N
-    alignment = GMR(phase="time", n_points=60).fit(DemoSet.from_arrays(xs, [t + 7.0 for t in ts], name="loop"))
+    demos = DemoSet.from_arrays(xs, [t + 7.0 for t in ts], name="loop")
+    alignment = GMR(phase="time", n_points=60, **PAPER).fit(demos)  # the authors' mixture
 
     rows = np.concatenate([np.column_stack([t / t[-1], x]) for t, x in zip(ts, xs, strict=True)])
     mixture = BayesianGaussianMixture(n_components=5, covariance_type="full", init_params="kmeans", max_iter=150,

@@ -12,4 +12,4 @@ hydra:
   sweeper:
     params:
       resample: time,ss
-      align: gmr,dba
+      align: gmr_paper,dba   # GMR in the paper's settings

@@ -3,7 +3,7 @@
 # gamma = delta * 1e-2 (resample=ss_authors), GMR on normalized arc length
 defaults:
   - override /resample: ss_authors
-  - override /align: gmr
+  - override /align: gmr_paper
 resample:
   delta: 0.005
 align:

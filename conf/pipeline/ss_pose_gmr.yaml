@@ -3,7 +3,7 @@
 # with the orientations in the tangent space at their mean rotation
 defaults:
   - override /resample: ss_pose
-  - override /align: gmr
+  - override /align: gmr_paper
 align:
   phase: arc_length
 label: SS/GMR

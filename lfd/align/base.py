@@ -18,7 +18,7 @@ import numpy as np
 from lfd.align.orientation import check_orientation_output
 from lfd.demos import DemoError, DemoSet
 
-__all__ = ["Aligner", "Alignment"]
+__all__ = ["Aligner", "Alignment", "reversed_demos"]
 
 log = logging.getLogger(__name__)
 
@@ -83,6 +83,12 @@ class Aligner(ABC):
         if not isinstance(demos, DemoSet):
             raise DemoError(f"{self.name}: expected a DemoSet, got {type(demos).__name__}")
         demos.require(self.min_demos, who=self.name)
+        backwards = reversed_demos(demos)
+        if backwards:
+            names = ", ".join(f"{demos.where(index)} ('{demos[index].label}')" for index in backwards)
+            log.warning("%s: set '%s': %s run%s against the others' direction (reversed, it lies closer to them); "
+                        "averaged as it is, the skill is wrong: reverse or drop it", self.name, demos.name, names,
+                        "s" if len(backwards) == 1 else "")
         if demos.has_orientation and not self.orientation:
             raise DemoError(f"{self.name}: aligns positions only, but set '{demos.name}' carries orientations (q); "
                             "use euclidean or gmr for pose skills")
@@ -124,3 +130,48 @@ def as_finite(values: np.ndarray, method: str, what: str) -> np.ndarray:
     if not np.isfinite(values).all():
         raise DemoError(f"{method}: {what} has non-finite values")
     return values
+
+
+#: Points per demo of the direction check (:func:`reversed_demos`), uniform in chord length.
+DIRECTION_POINTS = 32
+
+
+def reversed_demos(demos: DemoSet) -> list[int]:
+    """The demos drawn backwards: those that, reversed, lie clearly closer to most of the others.
+
+    Each demo is resampled to :data:`DIRECTION_POINTS` points uniform in its chord length. For a pair (i, j),
+    ``forward`` is the mean distance between corresponding points and ``backward`` the same with demo i reversed; the
+    pair disagrees when ``backward < forward / 2`` and ``forward - backward`` exceeds a tenth of the pair's mean
+    extent (bounding-box diagonal), so that noise on a short or out-and-back path does not count. A demo that
+    disagrees with more than half of the others is returned (both demos of a disagreeing pair).
+
+    Parameters
+    ----------
+    demos : DemoSet
+        Ragged, each (N_i, d).
+
+    Returns
+    -------
+    list of int
+        Indices into ``demos``, ascending; empty when the directions agree (or with one demo).
+    """
+    if len(demos) < 2:
+        return []
+    curves = np.stack([_chord_resample(demo.x, DIRECTION_POINTS) for demo in demos])  # (D, P, d)
+    extent = np.array([np.linalg.norm(np.ptp(demo.x, axis=0)) for demo in demos])  # (D,)
+    disagree = np.zeros(len(demos), dtype=np.int64)
+    for index, curve in enumerate(curves):
+        forward = np.linalg.norm(curves - curve, axis=2).mean(axis=1)  # (D,)
+        backward = np.linalg.norm(curves - curve[::-1], axis=2).mean(axis=1)
+        scale = 0.1 * 0.5 * (extent + extent[index])
+        disagree[index] = int(np.sum((backward < 0.5 * forward) & (forward - backward > scale)))
+    return [int(index) for index in np.flatnonzero(disagree > 0.5 * (len(demos) - 1))]
+
+
+def _chord_resample(x: np.ndarray, n_points: int) -> np.ndarray:
+    """``x`` (N, d) at ``n_points`` points uniform in its cumulative chord length (n_points, d); a still demo stays."""
+    length = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(x, axis=0), axis=1))])
+    if length[-1] <= 0.0:
+        return np.repeat(x[:1], n_points, axis=0)
+    grid = np.linspace(0.0, length[-1], n_points)
+    return np.column_stack([np.interp(grid, length, column) for column in x.T])

@@ -1,8 +1,17 @@
 """GMR: a Gaussian mixture on ``[phase, x]`` and Gaussian mixture regression of ``x`` given the phase.
 
-All demos' rows ``[phase, x]`` are stacked and fitted with scikit-learn's ``BayesianGaussianMixture`` in the
-authors' settings; the barycenter is the conditional mean of ``x`` at ``n_points`` phases in [0, 1], and its
-conditional covariance comes back too. The phase decides the method: normalized time (TIME/GMR), normalized arc
+All demos' rows ``[phase, x]`` are stacked and fitted with a Gaussian mixture; the barycenter is the conditional
+mean of ``x`` at ``n_points`` phases in [0, 1], and its conditional covariance comes back too. Two fits:
+
+- ``mixture="gaussian"`` (the default): scikit-learn's ``GaussianMixture`` with exactly ``n_components``
+  components, or with ``n_components="auto"`` the count of :data:`AUTO_COMPONENTS` (capped by the rows) of least
+  BIC (Schwarz 1978; ``GaussianMixture.bic``: ``-2 log L + p log n``, p the mixture's free parameters).
+- ``mixture="bayesian"``: the authors' ``BayesianGaussianMixture`` (``weight_concentration_prior=0.01``, 5
+  components in the paper, :data:`PAPER`). Its Dirichlet prior prunes components, so ``n_components`` is only an
+  upper bound there: on a closed loop it keeps few, and the curve cuts the loop's corners (issue 20).
+
+``keep_endpoints=True`` moves the regression onto the demonstrations' mean start and mean goal, as movement-primitive
+users expect: ``mean(p) + (1 - p) (start - mean(0)) + p (goal - mean(1))`` (GMR alone keeps neither). The phase decides the method: normalized time (TIME/GMR), normalized arc
 length (SS/GMR), or a DTW path onto a reference demo (DTW/GMR), in one of two constructions:
 
 - ``"dtw"``, the authors' dtw_gmr.py: ``path = dtw_path(demo, reference)``; every pair ``(i, j)`` of the path gives
@@ -28,18 +37,26 @@ import warnings
 import numpy as np
 from scipy.special import logsumexp
 from sklearn.exceptions import ConvergenceWarning
-from sklearn.mixture import BayesianGaussianMixture
+from sklearn.mixture import BayesianGaussianMixture, GaussianMixture
 from threadpoolctl import threadpool_limits
-from tslearn.metrics import dtw_path
 
 from lfd.align._grid import domain, normalized_parameter, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.align.orientation import TangentSpace
 from lfd.demos import DemoError, DemoSet
+from lfd.metrics.dtw import dtw_path
 
-__all__ = ["GMR", "regress"]
+__all__ = ["AUTO_COMPONENTS", "GMR", "PAPER", "regress"]
 
 PHASES = ("auto", "time", "arc_length", "dtw", "dtw_average")
+MIXTURES = ("gaussian", "bayesian")
+
+#: The counts ``n_components="auto"`` chooses among (by BIC), those above the number of rows left out.
+AUTO_COMPONENTS = (2, 4, 8, 16, 32)
+
+#: The authors' mixture (ss_gmr.py, dtw_gmr.py): every reproduction of the paper uses it (conf/align/gmr_paper.yaml).
+PAPER = {"mixture": "bayesian", "n_components": 5, "weight_concentration_prior": 0.01, "keep_endpoints": False,
+         "max_iter": 150, "covariance_type": "full", "init_params": "kmeans", "random_state": 0}
 
 
 def regress(
@@ -80,22 +97,31 @@ class GMR(Aligner):
     ----------
     phase : {"auto", "time", "arc_length", "dtw", "dtw_average"}
         ``"auto"`` is arc length when every demo carries ``s`` (after spatial sampling), else time. ``"dtw"`` and
-        ``"dtw_average"`` warp every demo onto demo ``reference`` with ``tslearn.metrics.dtw_path`` (DTW/GMR): the
+        ``"dtw_average"`` warp every demo onto demo ``reference`` with ``lfd.metrics.dtw.dtw_path`` (DTW/GMR): the
         authors' rows, one per path pair, or the reference-index average (see the module docstring).
     reference : int
         Reference demo of the DTW phase (recording 0 unless chosen otherwise).
-    n_components : int
-        GMM components G (5 in the paper).
+    n_components : int or "auto"
+        GMM components G: with ``mixture="gaussian"`` the number fitted (at most the number of rows ``[phase, x]``
+        of the set, else the fit refuses), ``"auto"`` the count of least BIC among :data:`AUTO_COMPONENTS`; with
+        ``"bayesian"`` an upper bound (5 in the paper).
     n_points : int
         Phase grid of the regression (150 in the authors' scripts).
+    mixture : {"gaussian", "bayesian"}
+        ``GaussianMixture`` (the count is the count) or the authors' ``BayesianGaussianMixture``.
+    keep_endpoints : bool
+        Move the barycenter onto the demos' mean start and mean goal (module docstring).
     max_iter, weight_concentration_prior, covariance_type, init_params, random_state
-        ``BayesianGaussianMixture`` settings; the defaults are the authors' (max_iter=150, prior 0.01, "full",
-        "kmeans", random_state=0).
+        The mixture's settings; ``weight_concentration_prior`` is the Dirichlet prior of ``"bayesian"`` only (None:
+        scikit-learn's 1 / n_components). :data:`PAPER` holds the authors' (max_iter=150, prior 0.01, "full",
+        "kmeans", random_state=0): ``GMR(**PAPER)``.
 
     Notes
     -----
     ``learned`` holds ``covariance`` (n_points, n_dims, n_dims), the conditional covariance along the barycenter;
-    ``phase_grid`` (n_points,); ``phase`` (the one used); the mixture's ``weights``, ``means``, ``covariances``;
+    ``phase_grid`` (n_points,); ``phase`` (the one used); the mixture's ``weights``, ``means``, ``covariances``
+(``n_components`` of them with ``"gaussian"``), ``n_components`` (the count fitted), with ``"auto"`` also ``bic``
+(count -> BIC);
     with a DTW phase also ``paths`` ((n_pairs, 2) pairs (reference index, demo index)). ``aligned`` is each demo's
     rows (phase, position) interpolated at the grid phases. ``converged`` is the mixture's.
 
@@ -113,18 +139,30 @@ class GMR(Aligner):
         self,
         phase: str = "auto",
         reference: int = 0,
-        n_components: int = 5,
+        n_components: int | str = "auto",
         n_points: int = 150,
+        mixture: str = "gaussian",
+        keep_endpoints: bool = True,
         max_iter: int = 150,
-        weight_concentration_prior: float = 0.01,
+        weight_concentration_prior: float | None = None,
         covariance_type: str = "full",
         init_params: str = "kmeans",
         random_state: int | None = 0,
     ) -> None:
+        if n_components != "auto" and (
+            isinstance(n_components, bool) or not isinstance(n_components, int | np.integer) or n_components < 1
+        ):
+            raise ValueError(f"n_components={n_components!r}: must be an integer >= 1 or 'auto'")
+        if mixture not in MIXTURES:
+            raise ValueError(f"mixture={mixture!r}: must be one of {MIXTURES}")
+        if mixture == "bayesian" and n_components == "auto":
+            raise ValueError("n_components='auto': needs mixture='gaussian' (the bayesian mixture prunes on its own)")
         self.phase = phase
         self.reference = reference
         self.n_components = n_components
         self.n_points = n_points
+        self.mixture = mixture
+        self.keep_endpoints = keep_endpoints
         self.max_iter = max_iter
         self.weight_concentration_prior = weight_concentration_prior
         self.covariance_type = covariance_type
@@ -148,12 +186,12 @@ class GMR(Aligner):
             raise DemoError(f"set '{demos.name}' has {len(demos)} demos; reference {self.reference} does not exist")
         reference = demos[self.reference].x
         if self.phase == "dtw":  # dtw_gmr.py: dtw_path(demo, reference), pairs (demo index, reference index)
-            pairs = [np.asarray(dtw_path(demo.x, reference, be="numpy")[0], dtype=np.intp) for demo in demos]
+            pairs = [dtw_path(demo.x, reference)[0] for demo in demos]
             phases = [np.linspace(0.0, 1.0, len(pair)) for pair in pairs]
             rows = [demo.x[pair[:, 0]] for demo, pair in zip(demos, pairs, strict=True)]
             return "dtw", phases, rows, [pair[:, ::-1].copy() for pair in pairs]
         size = len(reference)
-        paths = [np.asarray(dtw_path(reference, demo.x, be="numpy")[0], dtype=np.intp) for demo in demos]
+        paths = [dtw_path(reference, demo.x)[0] for demo in demos]
         warped = [warp_onto(path, demo.x, size) for path, demo in zip(paths, demos, strict=True)]
         return "dtw_average", [np.linspace(0.0, 1.0, size)] * len(demos), warped, paths
 
@@ -168,21 +206,14 @@ class GMR(Aligner):
                 vectors = [warp_onto(path, v, len(positions[0])) for path, v in zip(paths, vectors, strict=True)]
             positions = [np.column_stack([x, v]) for x, v in zip(positions, vectors, strict=True)]
         rows = np.concatenate([np.column_stack([p, x]) for p, x in zip(phases, positions, strict=True)])
-        mixture = BayesianGaussianMixture(
-            n_components=self.n_components,
-            covariance_type=self.covariance_type,
-            init_params=self.init_params,
-            max_iter=self.max_iter,
-            weight_concentration_prior=self.weight_concentration_prior,
-            random_state=self.random_state,
-        )
-        # the mixture's linear algebra is on (1 + d)-sized matrices: BLAS threads only contend (10x slower under load)
-        with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="blas"):
-            warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
-            mixture.fit(rows)
+        mixture, bic = self._mixture(rows, demos.name)
         covariances = _full_covariances(mixture, rows.shape[1])
         grid = np.linspace(0.0, 1.0, self.n_points)
         barycenter, covariance = regress(mixture.weights_, mixture.means_, covariances, grid)
+        if self.keep_endpoints:  # the demos' mean start and goal, the correction blended linearly along the phase
+            start = np.mean([x[0] for x in positions], axis=0) - barycenter[0]
+            goal = np.mean([x[-1] for x in positions], axis=0) - barycenter[-1]
+            barycenter = barycenter + (1.0 - grid)[:, None] * start + grid[:, None] * goal
         aligned = np.stack(
             [np.column_stack([np.interp(grid, p, col) for col in x.T]) for p, x in zip(phases, positions, strict=True)]
         )
@@ -198,7 +229,10 @@ class GMR(Aligner):
             "weights": mixture.weights_,
             "means": mixture.means_,
             "covariances": covariances,
+            "n_components": int(mixture.n_components),
         }
+        if bic:
+            learned["bic"] = bic
         if paths:
             learned["paths"] = paths
         if tangent is not None:
@@ -206,8 +240,34 @@ class GMR(Aligner):
             learned["orientation_covariance"] = covariance[:, n_dims:, n_dims:]
         return Alignment(barycenter, aligned, self.name, learned, converged=bool(mixture.converged_), **pose)
 
+    def _mixture(self, rows: np.ndarray, name: str) -> tuple[GaussianMixture | BayesianGaussianMixture, dict]:
+        """The fitted mixture on ``rows`` (n_rows, 1 + d), and with ``n_components="auto"`` the BIC of each count."""
+        settings = dict(covariance_type=self.covariance_type, init_params=self.init_params, max_iter=self.max_iter,
+                        random_state=self.random_state)
+        if self.mixture == "bayesian":
+            candidates = [BayesianGaussianMixture(n_components=self.n_components,
+                                                  weight_concentration_prior=self.weight_concentration_prior,
+                                                  **settings)]
+        elif self.n_components == "auto":
+            candidates = [GaussianMixture(n_components=k, **settings) for k in AUTO_COMPONENTS if k <= len(rows)]
+        else:
+            if self.n_components > len(rows):
+                raise DemoError(f"n_components={self.n_components}: more than the {len(rows)} points (rows [phase, x]) "
+                                f"of set '{name}'; use at most {len(rows)}, or 'auto'")
+            candidates = [GaussianMixture(n_components=self.n_components, **settings)]
+        bic = {}
+        # the mixture's linear algebra is on (1 + d)-sized matrices: BLAS threads only contend (10x slower under load)
+        with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="blas"):
+            warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
+            for mixture in candidates:
+                mixture.fit(rows)
+                if self.n_components == "auto":
+                    bic[mixture.n_components] = float(mixture.bic(rows))
+        best = min(bic, key=bic.get) if bic else candidates[0].n_components
+        return next(m for m in candidates if m.n_components == best), bic
 
-def _full_covariances(mixture: BayesianGaussianMixture, n_features: int) -> np.ndarray:
+
+def _full_covariances(mixture: GaussianMixture | BayesianGaussianMixture, n_features: int) -> np.ndarray:
     """The mixture's covariances as (n_components, n_features, n_features) whatever its covariance_type."""
     covariances = mixture.covariances_
     kind = mixture.covariance_type

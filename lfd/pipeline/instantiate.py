@@ -199,4 +199,5 @@ def instantiate(config: Any, prefixes: Iterable[str] = (), key: str | None = Non
         return hydra_instantiate(config, **kwargs)
     except InstantiationException as error:
         cause = error.__cause__ if error.__cause__ is not None else error
-        raise ConfigError(f"{key}: {cause}") from cause
+        named = str(cause).split("=", 1)[0] in config  # "n_components=0: ..." names one of the node's keys
+        raise ConfigError(f"{key}{'.' if named else ': '}{cause}") from cause
