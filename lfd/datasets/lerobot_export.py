@@ -323,12 +323,13 @@ def _replaceable(target: Path, overwrite: bool, flag: str = "overwrite=True", wh
     """Refuse ``target`` unless it is free, or ``overwrite`` and a LeRobot dataset or an empty folder."""
     if not os.path.lexists(target):
         return
+    prefix = f"{who}: " if who else ""  # the command line's own prefix comes from lfd.cli
     if not overwrite:
-        raise FileExistsError(f"{who}: {target} exists; pass {flag} to replace it")
+        raise FileExistsError(f"{prefix}{target} exists; pass {flag} to replace it")
     if target.is_dir() and ((target / "meta" / "info.json").is_file() or not any(target.iterdir())):
         return
     raise FileExistsError(
-        f"{who}: {target} is not a LeRobot dataset (no meta/info.json) nor an empty folder; {flag} replaces only "
+        f"{prefix}{target} is not a LeRobot dataset (no meta/info.json) nor an empty folder; {flag} replaces only "
         "those, so nothing was deleted: choose another target"
     )
 
@@ -563,7 +564,7 @@ def _aligner(method: str, parser: argparse.ArgumentParser):
 
     available = {
         value.name: value
-        for value in vars(align).values()
+        for value in list(vars(align).values())  # (a lazy import may add names while this runs)
         if isinstance(value, type) and issubclass(value, align.Aligner) and value is not align.Aligner
     }
     if method not in available:
@@ -575,14 +576,29 @@ def _aligner(method: str, parser: argparse.ArgumentParser):
 def _load_rosbag(args: argparse.Namespace) -> list[DemoSet]:
     from lfd.datasets import load_rosbag
 
+    group_by = [list(window) for window in args.windows] if args.windows else (args.split or "pause")
+    options = {name: getattr(args, name) for name in ("pause_duration", "pause_distance")
+               if getattr(args, name) is not None}
     return [load_rosbag(args.source, args.topic, frame=args.frame, child_frame=args.child_frame, joints=args.joints,
-                        group_by=args.split, orientation=False)]  # positions: the export writes them
+                        group_by=group_by, stamps=args.stamps, orientation=False, **options)]  # positions only
 
 
 def _load_recordings(args: argparse.Namespace) -> list[DemoSet]:
     from lfd.datasets import load_recordings
 
-    return load_recordings(args.source, columns=args.columns, time=None if args.rate else args.time, rate=args.rate)
+    return load_recordings(args.source, columns=args.columns, time=None if args.rate else args.time, rate=args.rate,
+                           time_unit=args.time_unit)
+
+
+def _window(text: str) -> tuple[float, float]:
+    """``START:END`` in seconds, for ``--windows``."""
+    try:
+        start, end = (float(value) for value in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not START:END in seconds, e.g. 1.5:6") from None
+    if not (math.isfinite(start) and math.isfinite(end) and end > start):
+        raise argparse.ArgumentTypeError(f"{text!r}: END must be after START")
+    return start, end
 
 
 #: Sources read from a path given before the target.
@@ -600,10 +616,21 @@ def _source_arguments(parser: argparse.ArgumentParser) -> None:
     own.add_argument("--frame", help="rosbag /tf: parent frame")
     own.add_argument("--child-frame", help="rosbag /tf: recorded frame")
     own.add_argument("--joints", nargs="+", help="rosbag JointState: joint names")
-    own.add_argument("--split", choices=["pause", "bag"], default="pause", help="rosbag: split at pauses, or by bag")
+    own.add_argument("--split", choices=["pause", "bag"], help="rosbag: split at pauses (default), or one demo per bag")
+    own.add_argument("--windows", nargs="+", type=_window, metavar="START:END",
+                     help="rosbag: one demo per time window, seconds from the topic's first stamp in each bag")
+    own.add_argument("--stamps", choices=["header", "receive"], default="header",
+                     help="rosbag: times from the header stamps (a bag with zero stamps falls back to its receive "
+                          "times, with a warning), or from the bag's receive times")
+    own.add_argument("--pause-duration", type=float, metavar="S",
+                     help="rosbag: a rest longer than this splits demos (default 1 s)")
+    own.add_argument("--pause-distance", type=float, metavar="D",
+                     help="rosbag: less motion than this is rest, in the data's unit (default 0.001)")
     own.add_argument("--columns", nargs="+", help="recordings: position columns (default: all but the time)")
     own.add_argument("--time", default="t", help="recordings: time column (default t)")
     own.add_argument("--rate", type=float, help="recordings without a time column: sampling rate, Hz")
+    own.add_argument("--time-unit", choices=["s", "ms", "us", "ns"], default="s",
+                     help="recordings: the time column's unit (default s)")
 
 
 def _source_and_target(args: argparse.Namespace, parser: argparse.ArgumentParser) -> None:
@@ -659,8 +686,15 @@ LOADERS: dict[str, Callable[[argparse.Namespace], list[DemoSet]]] = {
 _CLI_HINT = "pass --fps HZ to resample it in time, or --ss DELTA (and --fps) to sample it by arc length and re-time it"
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse, with a bad flag reported in one line (the usage is one ``--help`` away)."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: {message} ({self.prog} --help lists the options)\n")
+
+
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="lfd-export", description=export_main.__doc__.splitlines()[0])
+    parser = _Parser(prog="lfd-export", description=export_main.__doc__.splitlines()[0])
     parser.add_argument("dataset", choices=sorted(LOADERS))
     parser.add_argument("target", help="dataset folder to create")
     parser.add_argument("--root", help="AutoLab root folder (Panda_CoManipulation_Data)")
@@ -694,16 +728,36 @@ def export_main(argv: Sequence[str] | None = None) -> int:
 
     Raw data is written sample for sample when it has a uniform integer rate (AutoLab, synthetic), else resampled in
     time at ``--fps``. With ``--ss DELTA`` the demos are spatially sampled, then re-timed at ``--fps`` (default 100)
-    with ``--timing``. ``--barycenter METHOD`` adds each set's barycenter as an episode. Bad flags end the command
-    with argparse's usage message; bad data or an unusable target raise an exception whose one-line message names
-    the flag to change.
+    with ``--timing``. ``--barycenter METHOD`` adds each set's barycenter as an episode. A bad flag ends the command
+    with one line naming it (exit code 2); bad data or an unusable target raise an exception whose one-line message
+    names the file or the flag to change. Warnings are printed as ``lfd-export: warning: ...``, one line each.
     """
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        return _export(argv)
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:  # noqa: ARG001 - the hook's
+    print(f"lfd-export: warning: {' '.join(str(message).split())}", file=sys.stderr)
+
+
+#: Flags that must be positive and finite when given.
+_POSITIVE = ("ss", "speed", "max_acceleration", "duration", "pause_duration", "pause_distance", "rate")
+
+
+def _export(argv: Sequence[str] | None) -> int:
     from lfd.retime import resample_at_rate, retime_set
     from lfd.sampling import sample_set
 
     parser = _parser()
     args = parser.parse_args(argv)
     _source_and_target(args, parser)
+    for name in _POSITIVE:
+        value = getattr(args, name)
+        if value is not None and not (math.isfinite(value) and value > 0):
+            parser.error(f"--{name.replace('_', '-')} must be positive, got {value:g}")
+    if args.windows and args.split:
+        parser.error("--windows and --split: give one (--windows cuts one demo per window)")
     if args.ss is None and args.timing != "demonstrated":
         parser.error("--timing needs --ss: timing laws apply to arc-length paths")
     if args.fps is not None and args.fps <= 0:
@@ -714,7 +768,7 @@ def export_main(argv: Sequence[str] | None = None) -> int:
     aligner = _aligner(args.barycenter, parser) if args.barycenter else None
     target = Path(args.target).absolute()
     _recover(target, "lfd-export")  # a killed export's lock and partial folder; a dataset it held goes back
-    _replaceable(target, args.overwrite, "--overwrite", "lfd-export")  # before any work
+    _replaceable(target, args.overwrite, "--overwrite", "")  # before any work
 
     sets = LOADERS[args.dataset](args)
     if args.names is not None and sets and len(args.names) != sets[0].n_dims:
