@@ -1,8 +1,10 @@
-"""DBA: DTW Barycenter Averaging, through tslearn's majorize-minimize iteration.
+"""DBA: DTW Barycenter Averaging, tslearn's majorize-minimize iteration.
 
-The loop is ``tslearn.barycenters.dtw_barycenter_averaging`` (one initialisation) step for step, written out with
-tslearn's own assignment and update functions so that the iteration count, the cost history and the final DTW paths
-come back too; its result equals tslearn's to machine precision (tested).
+The loop is ``tslearn.barycenters.dtw_barycenter_averaging`` (one initialisation) step for step, written out so that
+the iteration count, the cost history and the final DTW paths come back too: the assignment (:func:`assign`) takes
+its paths from lfd's cached DTW kernel (:func:`lfd.metrics.dtw.dtw_path`, tslearn's path ties included) and the
+update (:func:`update`) is tslearn's in the same order of sums; the result equals tslearn's to machine precision
+(tested).
 
 References
 ----------
@@ -12,14 +14,16 @@ applications to clustering. *Pattern Recognition* 44(3), 678-693.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from tslearn.barycenters.dba import _init_avg, _mm_assignment, _mm_update_barycenter, _mm_valence_warping
 
 from lfd.align._grid import common_grid, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.demos import DemoSet
+from lfd.metrics.dtw import dtw_path
 
-__all__ = ["DBA"]
+__all__ = ["DBA", "assign", "update"]
 
 
 class DBA(Aligner):
@@ -51,22 +55,76 @@ class DBA(Aligner):
 
     def _fit(self, demos: DemoSet) -> Alignment:
         series = common_grid(demos, self.n_points)
-        weights = np.ones(len(series))
         size = series.shape[1]
-        barycenter = _init_avg(series, size)
+        barycenter = series.mean(axis=0)  # tslearn's _init_avg at the series' own length
         history: list[float] = []
         paths: list = []
         converged = False
         for _ in range(self.max_iter):
-            paths, cost = _mm_assignment(series, barycenter, weights)
-            valence, warping = _mm_valence_warping(paths, size, weights)
-            barycenter = _mm_update_barycenter(series, valence, warping)
+            paths, cost = assign(series, barycenter)
+            barycenter = update(series, paths, size)
             previous = history[-1] if history else np.inf
-            history.append(float(cost))
+            history.append(cost)
             if abs(previous - cost) < self.tol or previous < cost:  # tslearn stops on both (MM cannot go up)
                 converged = True
                 break
-        paths = [np.asarray(path, dtype=np.intp) for path in paths]
         aligned = np.stack([warp_onto(path, x, size) for path, x in zip(paths, series, strict=True)])
         learned = {"paths": paths, "cost": np.asarray(history), "n_iter": len(history)}
         return Alignment(barycenter=barycenter, aligned=aligned, method=self.name, learned=learned, converged=converged)
+
+
+def assign(series, barycenter: np.ndarray) -> tuple[list[np.ndarray], float]:
+    """DBA's assignment: each series' DTW path onto the barycenter, and the mean squared DTW distance.
+
+    Parameters
+    ----------
+    series : sequence of arrays, each (n_i, n_dims)
+        Of any lengths.
+    barycenter : array, shape (n_points, n_dims)
+
+    Returns
+    -------
+    paths : list of int arrays, each (n_pairs, 2)
+        ``(barycenter index, series index)`` pairs.
+    cost : float
+        ``mean_i dtw(barycenter, series_i) ** 2``: tslearn's ``_mm_assignment`` with unit weights, its square of
+        the root distance included.
+    """
+    paths, cost = [], 0.0
+    for x in series:
+        path, squared = dtw_path(barycenter, x)
+        paths.append(path)
+        cost += math.sqrt(squared) ** 2
+    return paths, cost / len(series)
+
+
+def update(series, paths: list[np.ndarray], n_points: int) -> np.ndarray:
+    """DBA's update: each barycenter sample becomes the mean of the samples matched to it over all series.
+
+    Parameters
+    ----------
+    series : sequence of arrays, each (n_i, n_dims)
+    paths : list of int arrays, each (n_pairs, 2)
+        From :func:`assign`.
+    n_points : int
+        Length of the barycenter.
+
+    Returns
+    -------
+    array, shape (n_points, n_dims)
+        tslearn's ``_mm_update_barycenter`` after ``_mm_valence_warping`` (unit weights), bit for bit: each series'
+        0/1 warping matrix (n_points, n_i) times the series, those products added series after series, times the
+        reciprocal of the match counts. The product is the same BLAS call as tslearn's, so the sums come in the same
+        order (a sum along the path differs in the last bits past 256 samples, and a barycenter off by one bit
+        can break a tie between equal samples differently at the next assignment); it costs n_points x n_i floats
+        a series, as in tslearn.
+    """
+    n_dims = series[0].shape[-1]
+    sums, counts = np.zeros((n_points, n_dims)), np.zeros(n_points)
+    for path, x in zip(paths, series, strict=True):
+        x = np.asarray(x, dtype=np.float64)
+        warping = np.zeros((n_points, x.shape[0]))
+        warping[path[:, 0], path[:, 1]] = 1.0
+        sums += warping.dot(x)
+        counts += np.bincount(path[:, 0], minlength=n_points)
+    return (1.0 / counts)[:, None] * sums  # tslearn: diag(1 / counts) @ sums, whose other terms are exact zeros

@@ -1,11 +1,12 @@
 """DTW-GI: dynamic time warping under a global rigid map, pairwise and as a barycenter.
 
 Pairwise (:func:`dtw_gi`): find the path and the rigid map ``y -> y R^T + b`` that minimise the DTW cost between
-``x`` and the mapped ``y`` by alternating a DTW path (``tslearn.metrics.dtw_path``) and an orthogonal Procrustes
-step on the matched pairs (``M = (x - mean x)^T W (y - mean y) = U S V^T``, ``R = U V^T``, with the last singular
-direction flipped when only rotations are allowed), until the path stops changing. Barycenter (:class:`DTWGI`): DBA
-where each demo is first mapped by its own rigid transform to the current barycenter, started from the Euclidean
-mean of the demos as in the reference implementation (rtavenar/dtw_gi), optionally from several starts.
+``x`` and the mapped ``y`` by alternating a DTW path (:func:`lfd.metrics.dtw.dtw_path`, tslearn's path) and an
+orthogonal Procrustes step on the matched pairs (``M = (x - mean x)^T W (y - mean y) = U S V^T``, ``R = U V^T``, with
+the last singular direction flipped when only rotations are allowed), until the path stops changing. Barycenter
+(:class:`DTWGI`): DBA where each demo is first mapped by its own rigid transform to the current barycenter, started
+from the Euclidean mean of the demos as in the reference implementation (rtavenar/dtw_gi), optionally from several
+starts.
 
 References
 ----------
@@ -18,11 +19,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from tslearn.metrics import dtw_path
 
 from lfd.align._grid import common_grid, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.demos import DemoSet
+from lfd.metrics.dtw import dtw_path
 
 __all__ = ["DTWGI", "RigidMatch", "dtw_gi", "procrustes"]
 
@@ -132,8 +133,7 @@ def dtw_gi(
     previous = None
     converged = False
     for n_rounds in range(1, max_rounds + 1):
-        path, _ = dtw_path(x, y @ rotation.T + offset, be="numpy")  # be: tslearn else prints the arrays to pick one
-        path = np.asarray(path, dtype=np.intp)
+        path, _ = dtw_path(x, y @ rotation.T + offset)
         if previous is not None and np.array_equal(path, previous):
             converged = True
             break

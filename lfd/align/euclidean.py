@@ -1,7 +1,8 @@
 """EUC: the pointwise mean of the demonstrations on a common grid.
 
 Each demo is resampled to ``n_points`` uniform in its own normalized parameter (arc length after spatial sampling,
-time otherwise); the barycenter is ``tslearn.barycenters.euclidean_barycenter`` of those series.
+time otherwise); the barycenter is their mean, sample by sample: ``tslearn.barycenters.euclidean_barycenter`` of
+those series (tested).
 
 References
 ----------
@@ -9,8 +10,6 @@ Tavenard, R. et al. (2020). Tslearn, a machine learning toolkit for time series 
 """
 
 from __future__ import annotations
-
-from tslearn.barycenters import euclidean_barycenter
 
 from lfd.align._grid import common_grid
 from lfd.align.base import Aligner, Alignment
@@ -45,5 +44,5 @@ class Euclidean(Aligner):
     def _fit(self, demos: DemoSet) -> Alignment:
         series = common_grid(demos, self.n_points)
         q = on_common_grid(demos, series.shape[1])
-        return Alignment(barycenter=euclidean_barycenter(series), aligned=series, method=self.name,
+        return Alignment(barycenter=series.mean(axis=0), aligned=series, method=self.name,
                          barycenter_q=None if q is None else mean_path(q), aligned_q=q)
