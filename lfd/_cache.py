@@ -5,15 +5,17 @@ Every lfd kernel is ``numba.njit(cache=True)``. Its compiled code goes to one fo
     $NUMBA_CACHE_DIR/lfd-<lfd version>-numba-<numba version>/    when NUMBA_CACHE_DIR is set
     $XDG_CACHE_HOME/lfd/lfd-<lfd version>-numba-<numba version>/  otherwise (~/.cache/lfd/...)
 
-inside it one sub-folder per source folder (numba's ``<folder>_<sha1 of its path>``), and in that numba's own files
-(``<module>.<function>-<line>.py312.nbi`` the index, ``.N.nbc`` the code). :func:`cache_folder` names it.
+inside it one sub-folder per package of lfd (``lfd.sampling``, ...), and in that numba's own files
+(``<module>.<function>-<line>.py312.nbi`` the index, ``.N.nbc`` the code). :func:`cache_folder` names it. Two
+checkouts of the same sources share the entries (a CI clone uses what set-up compiled for the same commit); two with
+different sources replace each other's (the stamp below tells them apart), never mixing them.
 ``scripts/setup.sh`` fills it once after install (:mod:`lfd.warm`).
 
 What this adds to numba's ``cache=True``:
 
 - **Versions.** A cache written by another lfd or numba is never read: the folder names both versions, and numba's
-  index records its own. Each index is stamped with one hash of every lfd source file that mentions numba, not only
-  the kernel's own file, so a kernel that calls a kernel of another file (pose SS calls the angle of
+  index records its own. Each index is stamped with one hash of every lfd source file that defines a kernel, not
+  only the kernel's own file, so a kernel that calls a kernel of another file (pose SS calls the angle of
   :mod:`lfd.metrics.geometry`) is compiled again when either changes; numba's per-file stamp would keep the stale one.
 - **Concurrent writers.** Two processes that compile different signatures of one kernel at once (two sweep workers on
   an empty cache) could otherwise both claim data file ``.1.nbc`` in one index, and one index entry would then point
@@ -36,6 +38,7 @@ import hashlib
 import inspect
 import itertools
 import os
+import re
 import warnings
 from pathlib import Path
 
@@ -71,14 +74,22 @@ def cache_folder() -> Path:
     return Path(root).expanduser() / f"lfd-{__version__}-numba-{numba.__version__}"
 
 
+#: A line that defines a compiled function: a numba decorator.
+KERNEL_LINE = re.compile(rb"^[ \t]*@(numba\.)?(njit|jit|intrinsic|vectorize|guvectorize|cfunc)\b", re.M)
+
+
+@functools.cache
+def kernel_sources() -> tuple[Path, ...]:
+    """lfd's source files that define compiled functions (a numba decorator at the start of a line), sorted."""
+    return tuple(path for path in sorted(PACKAGE.rglob("*.py")) if KERNEL_LINE.search(path.read_bytes()))
+
+
 @functools.cache
 def sources_stamp() -> str:
-    """One hash of every lfd source file that mentions numba (its path in the package and its bytes)."""
+    """One hash of every file of :func:`kernel_sources` (its path in the package and its bytes)."""
     digest = hashlib.sha256()
-    for path in sorted(PACKAGE.rglob("*.py")):
-        text = path.read_bytes()
-        if b"numba" in text:
-            digest.update(path.relative_to(PACKAGE).as_posix().encode() + b"\0" + text + b"\0")
+    for path in kernel_sources():
+        digest.update(path.relative_to(PACKAGE).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()
 
 
@@ -116,12 +127,13 @@ def install_numba_cache() -> None:
         return
 
     class Locator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
-        """lfd's functions: :func:`cache_folder`, one sub-folder per source folder, stamped by :func:`sources_stamp`."""
+        """lfd's functions: :func:`cache_folder`, one sub-folder per package, stamped by :func:`sources_stamp`."""
 
         def __init__(self, py_func, py_file):
             self._py_file = py_file
             self._lineno = py_func.__code__.co_firstlineno
-            self._cache_path = str(cache_folder() / self.get_suitable_cache_subpath(py_file))
+            package = Path(os.path.realpath(py_file)).parent.relative_to(PACKAGE.parent)
+            self._cache_path = str(cache_folder() / ".".join(package.parts))
 
         def get_cache_path(self):
             return self._cache_path
@@ -175,4 +187,7 @@ def install_numba_cache() -> None:
     dispatcher.FunctionCache = FunctionCache
 
 
-__all__ = ["LOCK_NAME", "PACKAGE", "CacheWarning", "cache_folder", "install_numba_cache", "sources_stamp"]
+__all__ = [
+    "KERNEL_LINE", "LOCK_NAME", "PACKAGE", "CacheWarning", "cache_folder", "install_numba_cache", "kernel_sources",
+    "sources_stamp",
+]
