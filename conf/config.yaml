@@ -9,7 +9,9 @@ defaults:
   - align: gmr
   - metrics: alignment
   - pipeline: null
+  - t2_inputs: common   # T2's input per method: common, or paper (conf/t2_inputs/)
   - experiment: null
+  - optional t2_method_input@_global_: ${t2_inputs}/${align}_${resample}   # that reading's setting for this method
   - override hydra/launcher: local
 
 # set by the experiment presets; a column of every metrics row, read by lfd-report

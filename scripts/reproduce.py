@@ -42,14 +42,28 @@ end of this report):
   `t2_reading=all_shapes` so that the 30-shape table comes from the same rows): LASA scaled into the unit box, each
   demonstration on its own normalized parameter (time, or arc length after SS at delta = 0.02) resampled to 1000
   points against the barycenter resampled to 1000 points; rho, H (natural log), snCSD per dimension, averaged over
-  dimensions; l2 the sum of the point distances. The aligners see 200 points uniform in time, or the SS samples.
+  dimensions; l2 the sum of the point distances. GMR in the paper's settings (`align=gmr_paper`).
+- **T2's inputs, per method** (`t2_inputs=paper`, conf/t2_method_input/paper/): GMR in arc length fits on each SS
+  curve resampled to 1000 points uniform in arc length; DBA in time sees the 1000 recorded samples (LASA is uniform
+  in time: resampling to 1000 points returns them); GMR in time, EUC, sDTW, DTW-GI and DTAN see 200 points uniform in
+  time, or the SS samples (as every method does with `t2_inputs=common`, the earlier reading). No one setting fits
+  all methods: 1000 points in s breaks DBA s, 1000 points in t moves DTW-GI t's snCSD out of tolerance.
   DTW-GI starts from the Euclidean mean. DTAN: the authors' script's settings (6 cells, 50 epochs, MSE to the input,
   no prior); DTAN (own objective): within-class variance plus the smoothness prior, 16 cells, trained 150 epochs here
   (the config's 500 cost half of the 10 minutes; the loss is flat after ~150).
 - **T3** (`experiment=t3`): AutoLab symbol 17; SS at 5 mm with gamma = delta * 1e-2 (`resample=ss_authors`, the
   authors' scripts); DTW/GMR as the authors' dtw_gmr.py (every DTW path pair a GMM row; `pipeline=dtw_gmr_average`
-  is the reference-averaging variant). Every pipeline's barycenter is scored against the same sets: the recordings
-  as loaded, and their SS samples (5 mm, gamma = delta * 1e-2); d_DTW in root form (tslearn's) and squared.
+  is the reference-averaging variant). Two readings (column `reading` of t3_paper_comparison.csv): every pipeline's
+  barycenter scored against the same sets (`same reference`: the recordings as loaded, and their SS samples at 5 mm,
+  gamma = delta * 1e-2), the fair comparison that carries the verdicts; and the paper's (`paper`, reference `own`):
+  each pipeline against its own processed set (the recordings for TIME/GMR, the DTW-aligned set for DTW/GMR, the SS
+  samples for SS/GMR, the 150 smoothed points for SS/DTAN). d_DTW in root form (tslearn's) and squared.
+- **F7b**: d_H against the recordings, d_DTW also against each pipeline's own SS samples; the premise (delta*
+  below the fixed 5 mm), the lower d_H and the higher d_DTW are tested one by one, demo by demo.
+- **F6b**: the gain of the best G above 5 over G = 5 with a paired t-test over the demos; "minimal" is lfd's
+  threshold (10 %, p >= 0.05: `lfd.report.claims.F6B_SMALL_GAIN`, `ALPHA`), the paper gives none.
+- **F1b**: synthetic demos with 1 mm of sensor noise (they differ in space, not only in time), D = 1..9, 6 seeds;
+  the error to the true path at D = 9 against D = 1 with a paired t-test over the seeds.
 - **T3 synthetic**: the same pipelines on synthetic co-manipulation demonstrations of known paths, with the errors to
   the true path.
 """

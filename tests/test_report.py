@@ -52,8 +52,8 @@ def test_report_opens_with_the_fidelity_summary_and_names_the_losing_cell(tmp_pa
     _t2_rows(("softdtw", "l2")).to_csv(tmp_path / "metrics.csv", index=False)
     text = write_report(tmp_path).read_text()
     assert text.index("## Fidelity to the paper") < text.index("## T2")
-    assert "T2: arc length better than time in all 24 cells | **not kept**" in text
-    assert "23 of 24 cells; not in softdtw/l2" in text
+    assert "T2: arc length better than time in all 24 cells | **mixed**" in text
+    assert "23 of 24 cells (2 shapes); not in softdtw/l2" in text
     assert "paper 92.657 ± 48.4249" in text  # the paper's own number beside ours
     assert (tmp_path / "figures" / "t2_boxes.png").exists()
     assert "## Deviations from the paper" in text
@@ -76,10 +76,31 @@ def test_t2_paper_reading_is_the_single_pattern_shapes_with_the_std_over_demos(t
     assert "### T2 over all 3 shapes" in text
     table = pd.read_csv(tmp_path / "t2_paper_comparison.csv", keep_default_na=False, dtype=str)
     assert list(table.columns) == ["method", "domain", "metric", "mean", "std", "paper_mean", "paper_std",
-                                   "within_tolerance"]
+                                   "within_tolerance", "shapes", "expected_shapes"]
     assert len(table) == 6 * 2 * 4
+    assert set(table["shapes"]) == {"2"} and set(table["expected_shapes"]) == {"2"}
     assert set(table.loc[table["metric"] == "l2", "within_tolerance"]) == {"n/a"}
     assert set(table.loc[table["metric"] != "l2", "within_tolerance"]) == {"True"}
+
+
+def test_a_t2_cut_short_shows_n_a_for_every_short_cell_and_gives_no_verdict(tmp_path):
+    """Issue 26: DBA's time job holds 1 of 3 shapes, DTAN's arc-length job 2: those cells are n/a, no verdict."""
+    rows = _paper_t2_rows(["Angle", "CShape", "GShape"])
+    cut = ((rows["method"] == "dba") & (rows["domain"] == "time") & (rows["group"] != "Angle")) | (
+        (rows["method"] == "dtan") & (rows["domain"] == "arc_length") & (rows["group"] == "GShape"))
+    rows[~cut].to_csv(tmp_path / "metrics.csv", index=False)
+    text = write_report(tmp_path).read_text()
+    assert "T2: arc length better than time in all 24 cells | **not testable here**" in text
+    assert "arc length better in" not in text
+    assert "**T2 (paper reading, 3 single-pattern shapes expected): 30 of 36 rho/H/snCSD cells" in text
+    assert "6 cell(s) n/a, short of their shapes" in text
+    assert text.count("n/a (1 of 3 shapes)") == 4 + 3 and text.count("n/a (2 of 3 shapes)") == 4 + 3  # table, list
+    table_text = text.split("| metric | domain |")[1].split("\n\n")[0]
+    assert "✗" not in table_text and "paper 0.994 ± 0.0066" not in table_text  # no DBA rho t cell, no mark
+    table = pd.read_csv(tmp_path / "t2_paper_comparison.csv", keep_default_na=False, dtype=str)
+    dba_time = table[(table["method"] == "dba") & (table["domain"] == "time")]
+    assert set(dba_time["shapes"]) == {"1"} and set(dba_time["within_tolerance"]) == {"n/a"}
+    assert set(table["expected_shapes"]) == {"3"}
 
 
 def test_report_names_each_cell_off_the_paper_with_its_number(tmp_path):

@@ -94,10 +94,54 @@ def test_t2_reads_the_26_single_pattern_shapes_by_default_and_refuses_an_unknown
 
 
 def test_t3_experiments_score_against_both_reference_sets_with_the_authors_gamma():
-    for experiment in ("t3", "t3_synthetic"):
+    for experiment, own in (("t3", ["own"]), ("t3_synthetic", [])):
         alignment = _compose([f"experiment={experiment}"]).metrics.alignment
-        assert list(alignment.references) == ["recordings", "ss"]
+        assert list(alignment.references) == ["recordings", "ss", *own]
         assert alignment.ss_tolerance_factor == pytest.approx(1e-2)
+
+
+def test_t2_inputs_per_method_in_the_paper_reading_and_one_for_all_in_the_common_one():
+    def points(*overrides):
+        return _compose(["experiment=t2", *overrides]).resample.n_points
+    assert points("align=gmr_paper", "resample=ss") == 1000
+    assert points("align=dba", "resample=time") == 1000
+    assert points("align=gmr_paper", "resample=time") == 200
+    assert points("align=dba", "resample=ss") is None
+    assert points("align=dtwgi", "resample=time") == 200
+    assert points("align=gmr_paper", "resample=ss", "t2_inputs=common") is None
+    assert points("align=dba", "resample=time", "t2_inputs=common") == 200
+    assert _compose(["align=gmr_paper", "resample=ss"]).resample.n_points is None  # outside T2: as configured
+
+
+def test_the_own_reference_is_the_set_each_pipeline_built_its_barycenter_from(arcs):
+    from tslearn.metrics import dtw_path
+
+    from lfd.align import GMR, DTAN
+    from lfd.align.gmr import PAPER
+    from lfd.pipeline.measure import processed_set
+
+    stage = AlignmentMetrics(references=["recordings", "own"], n_points=200)
+    # TIME/GMR: the recordings as the aligner saw them
+    time_gmr = GMR(**{**PAPER, "phase": "time"}).fit(arcs)
+    assert [d.x.tolist() for d in processed_set(time_gmr, arcs)] == [d.x.tolist() for d in arcs]
+    # DTW/GMR: each recording's sample at every step of its DTW path onto demo 0 (tslearn's path)
+    dtw_gmr = GMR(**{**PAPER, "phase": "dtw"}).fit(arcs)
+    own = processed_set(dtw_gmr, arcs)
+    for demo, carried in zip(arcs, own, strict=True):
+        path = np.asarray(dtw_path(demo.x, arcs[0].x)[0])
+        np.testing.assert_array_equal(carried.x, demo.x[path[:, 0]])
+    row = stage(dtw_gmr, arcs)
+    per_demo = json.loads(row["per_demo"])
+    assert per_demo["dtw_own"] == pytest.approx([tslearn_dtw(dtw_gmr.barycenter, d.x) for d in own])
+    assert per_demo["hausdorff_own"] == pytest.approx([_hausdorff(dtw_gmr.barycenter, d.x) for d in own])
+    # SS/DTAN: the curves DTAN prepared (here 64 points uniform in arc length)
+    sampled = SpatialResample(0.02)(arcs)
+    dtan = DTAN(n_points=64, epochs=1, progress=False).fit(sampled)
+    own = processed_set(dtan, sampled)
+    assert [d.n_samples for d in own] == [64] * 3
+    np.testing.assert_array_equal(np.stack([d.x for d in own]), dtan.learned["prepared"])
+    with pytest.raises(ValueError, match="'own' reference set needs the alignment"):
+        stage.reference_sets(arcs)
 
 
 def _t3_rows(hausdorff: dict[str, float], dtw: dict[str, float]) -> pd.DataFrame:

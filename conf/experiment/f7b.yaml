@@ -4,6 +4,10 @@
 defaults:
   - override /dataset: autolab
 experiment_id: f7b
+metrics:
+  alignment:
+    references: [recordings, own]   # d_H against the recordings; d_DTW also against each pipeline's own SS samples
+                                    # (the paper ties its higher d_DTW to the number of SS samples)
 runner:
   threads: 1
 hydra:

@@ -3,9 +3,11 @@
 # DTAN with its own objective (align=dtan_variance) as an extra column
 #   lfd -m experiment=t2                          # the paper's reading: 26 single-pattern shapes (conf/t2_reading/)
 #   lfd -m experiment=t2 t2_reading=all_shapes    # all 30 shapes
+#   lfd -m experiment=t2 t2_inputs=common         # one input for every method (200 points in time, or the SS samples)
 #   lfd -m experiment=t2 align=dtan_variance align.epochs=150   # the DTAN-own column alone, as scripts/reproduce.py
 defaults:
   - /t2_reading: paper
+  - override /t2_inputs: paper   # each method's input as the paper's table fits it (conf/t2_inputs/paper.yaml)
   - override /dataset: lasa
 experiment_id: t2
 runner:

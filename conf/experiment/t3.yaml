@@ -6,7 +6,9 @@ defaults:
 experiment_id: t3
 metrics:
   alignment:
-    references: [recordings, ss]   # every pipeline scored against the raw recordings and against their SS samples
+    references: [recordings, ss, own]   # every pipeline against the raw recordings and against their SS samples
+                                        # (the same sets: the fair comparison); own: each pipeline against its own
+                                        # processed set (the paper's reading of Table III)
     ss_delta: 0.005                # the paper's T3 step (m)
     ss_tolerance_factor: 0.01      # gamma = delta * 1e-2, as the authors' T3 scripts
 runner:

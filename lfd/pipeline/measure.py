@@ -20,10 +20,50 @@ import numpy as np
 
 from lfd.demos import DemoSet
 
-__all__ = ["AlignmentMetrics", "OrientationMetrics", "REFERENCES", "RunTimes", "fastdtw_compiled"]
+__all__ = ["AlignmentMetrics", "OrientationMetrics", "REFERENCES", "RunTimes", "fastdtw_compiled", "processed_set"]
 
-#: The reference sets d_H and d_DTW can be scored against: the recordings as loaded, and their spatial samples.
-REFERENCES = ("recordings", "ss")
+#: The reference sets d_H and d_DTW can be scored against: the recordings as loaded and their spatial samples (the
+#: same for every pipeline), and each pipeline's own processed set (:func:`processed_set`, the paper's Table III).
+REFERENCES = ("recordings", "ss", "own")
+
+
+def processed_set(alignment, demos: DemoSet) -> DemoSet:
+    """The set a pipeline built its barycenter from: the reference of the paper's reading of Table III (``own``).
+
+    - an aligner that prepared its inputs on a grid (DTAN: ``learned["prepared"]``, e.g. the 150 Bernstein-smoothed
+      points of SS/DTAN): those curves;
+    - GMR with a DTW phase (DTW/GMR): each demo carried by its DTW path onto the reference demo, as the GMM saw it
+      (phase ``"dtw"``: the demo's sample at every step of the path, one row per path pair; ``"dtw_average"``: the
+      mean of the samples matched to each reference sample);
+    - otherwise the demos as the aligner saw them (the recordings for TIME/GMR, the SS samples for SS/GMR).
+
+    Parameters
+    ----------
+    alignment : Alignment
+        The aligner's output on ``demos``.
+    demos : DemoSet
+        The demos as given to the aligner.
+
+    Returns
+    -------
+    DemoSet
+        One demo per input demo; only the positions ``x`` (n_i, n_dims) are meaningful (times are 0..1).
+    """
+    from lfd.align._grid import warp_onto
+
+    learned = alignment.learned
+    if learned.get("prepared") is not None:
+        curves = list(np.asarray(learned["prepared"], dtype=np.float64))
+    elif learned.get("paths") is not None and learned.get("phase") in ("dtw", "dtw_average"):
+        paths = [np.asarray(path, dtype=np.intp) for path in learned["paths"]]  # pairs (reference index, demo index)
+        if learned["phase"] == "dtw":
+            curves = [demo.x[path[:, 1]] for demo, path in zip(demos, paths, strict=True)]
+        else:
+            size = int(max(path[:, 0].max() for path in paths)) + 1
+            curves = [warp_onto(path, demo.x, size) for demo, path in zip(demos, paths, strict=True)]
+    else:
+        return demos
+    return DemoSet.from_arrays(curves, name=f"{demos.name} (processed)")
 
 
 class AlignmentMetrics:
@@ -32,7 +72,9 @@ class AlignmentMetrics:
     The row holds each metric's mean over the demos and, in the column ``per_demo`` (JSON, metric -> list), every
     demo's own value, so that tables take mean +- std over all (group, demo) values (the paper's Table II) and box
     plots have one point per demonstration. Every pipeline's barycenter is scored against the same reference sets:
-    the recordings as loaded (``recordings``) and, when ``ss_delta`` is set, their spatial samples (``ss``).
+    the recordings as loaded (``recordings``) and, when ``ss_delta`` is set, their spatial samples (``ss``); and, with
+    ``own``, against the pipeline's own processed set (:func:`processed_set`: the paper's reading of Table III, in
+    which d_DTW, a sum over the DTW path, shrinks with the number of samples the pipeline kept).
 
     Parameters
     ----------
@@ -43,7 +85,7 @@ class AlignmentMetrics:
         reading that fits the paper's Table II) or the method's aligned copies.
     n_points : int, optional
         Length both are resampled to first (1000: the paper's T2 scale); None keeps their lengths.
-    references : list of {"recordings", "ss"}
+    references : list of {"recordings", "ss", "own"}
         The reference sets for d_H and d_DTW (columns ``hausdorff_<set>``, ``dtw_<set>`` in root form,
         ``dtw_squared_<set>``).
     ss_delta : float, optional
@@ -76,8 +118,9 @@ class AlignmentMetrics:
         if "ss" in self.references and self.ss_delta is None:
             raise ValueError("metrics: the 'ss' reference set needs ss_delta (the spatial sampling step)")
 
-    def reference_sets(self, demos: DemoSet) -> dict[str, DemoSet]:
-        """The reference sets of a group: its recordings as loaded, and their spatial samples."""
+    def reference_sets(self, demos: DemoSet, alignment=None) -> dict[str, DemoSet]:
+        """The reference sets of a group: its recordings as loaded, their spatial samples, and (given the
+        ``alignment``) the pipeline's own processed set."""
         from lfd.sampling import sample_set
 
         recordings = demos.meta.get("recordings", demos)
@@ -85,6 +128,10 @@ class AlignmentMetrics:
         if "ss" in self.references:
             tolerance = None if self.ss_tolerance_factor is None else self.ss_delta * self.ss_tolerance_factor
             sets["ss"] = sample_set(recordings, self.ss_delta, tolerance)
+        if "own" in self.references:
+            if alignment is None:
+                raise ValueError("metrics: the 'own' reference set needs the alignment")
+            sets["own"] = processed_set(alignment, demos)
         return {name: sets[name] for name in self.references}
 
     def __call__(self, alignment, demos: DemoSet) -> dict[str, float | str]:
@@ -95,7 +142,7 @@ class AlignmentMetrics:
         if alignment is None:
             raise ValueError("alignment metrics need an align stage")
         values = alignment_metrics(alignment, demos, truth=demos.truth, against=self.against, n_points=self.n_points,
-                                   references=self.reference_sets(demos), per_demo=True)
+                                   references=self.reference_sets(demos, alignment), per_demo=True)
         if self.names is not None:
             values = {key: values[key] for key in self.names if key in values}
         per_demo = {key: np.asarray(value) for key, value in values.items() if np.ndim(value) == 1}

@@ -2,18 +2,22 @@
 
 Every function reads the long table of values (:func:`lfd.report.tables.demo_values`: one row per (run, group, demo,
 metric), columns ``label``, ``method``, ``domain``, ``group``, ``demo``, ``metric``, ``value`` and the run's settings)
-and decides from the numbers alone. A claim that cannot be checked on these rows (a pipeline, a domain or a swept value
-missing, or only one of the groups it compares) is ``not testable here``, never kept. The Markdown writer only
+and decides from the numbers alone. A verdict is ``kept`` (every part of the claim holds), ``not kept`` (no part
+does), ``mixed`` (some parts hold and some do not: the parts are named) or ``not testable here`` (a pipeline, a domain,
+a swept value or a group it needs is missing: a claim is never judged on part of its data). The Markdown writer only
 renders verdicts (:mod:`lfd.report.markdown`).
 
-The claims are those of Braglia et al., IROS 2025: Table II (arc length better than time, cell by cell), Table III
-(the order TIME/GMR > DTW/GMR > SS/GMR > SS/DTAN, on d_H and on d_DTW separately), Fig. 7b (a per-demo optimal delta
-lowers d_H), Fig. 6b (a larger G brings little) and Fig. 1b (more demonstrations, a better barycenter).
+The claims are those of Braglia et al., IROS 2025, tested as the paper states them (:data:`QUOTES`): Table II (arc
+length better than time, cell by cell), Table III (the order TIME/GMR > DTW/GMR > SS/GMR > SS/DTAN, on d_H and on
+d_DTW separately), Fig. 7b (a per-demo optimal delta: its premise, the lower d_H and the higher d_DTW, each on its
+own), Fig. 6b (a larger G brings minimal improvements) and Fig. 1b (more demonstrations, a better barycenter).
+Thresholds that the paper does not give are parameters of lfd's (:data:`F6B_SMALL_GAIN`, :data:`ALPHA`), not facts.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import json
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,33 +25,51 @@ import numpy as np
 from lfd.report.tables import T2_BETTER
 
 __all__ = [
+    "ALPHA",
+    "F6B_SMALL_GAIN",
     "KEPT",
+    "MIXED",
     "NOT_KEPT",
     "NOT_TESTABLE",
+    "QUOTES",
     "T2_PAPER_METHODS",
     "T3_ORDER",
     "Verdict",
     "f1b_more_demos",
     "f6b_components",
-    "f7b_optimal_delta",
+    "f7b_dtw_direction",
+    "f7b_finer",
+    "f7b_premise",
     "paper_claims",
     "t2_all_cells",
     "t2_cell",
     "t3_order",
 ]
 
-KEPT, NOT_KEPT, NOT_TESTABLE = "kept", "not kept", "not testable here"
+KEPT, NOT_KEPT, MIXED, NOT_TESTABLE = "kept", "not kept", "mixed", "not testable here"
+
+#: The paper's sentences that F1b, F6b and F7b test (Braglia et al., IROS 2025), as printed.
+QUOTES = {
+    "f1b": "increasing the number of demonstrations improves accuracy, as illustrated in Fig. 1b",
+    "f6b": "increasing G yields minimal improvements in the metrics",
+    "f7b_premise": "smaller Delta values increased the number of elements in the spatially-sampled trajectories",
+    "f7b_finer": "This approach achieved a finer approximation of the dataset's trajectories, resulting in lower "
+                 "d_H values.",
+    "f7b_dtw": "Although smaller Delta values increased the number of elements in the spatially-sampled "
+               "trajectories, leading to higher d_DTW values, these remained comparable to those in Table III.",
+}
 
 #: Table III's order, worst first: the paper's d_H (2.4, 2.1, 2.0, 0.9 x 1e-2) and d_DTW (1.34, 0.96, 0.09, 0.06).
 T3_ORDER = ("TIME/GMR", "DTW/GMR", "SS/GMR", "SS/DTAN")
 
-#: F6b: a larger G "yields minimal improvements": the best value at G above the paper's G = 5 improves on G = 5 by
-#: less than this fraction.
+#: Significance level of the paired tests over demos (F6b, F7b) and over seeds (F1b): lfd's choice.
+ALPHA = 0.05
+
+#: F6b: the paper gives no threshold for a "minimal" improvement; lfd's parameter: a gain of the best G above 5 over
+#: G = 5 (relative, on the mean over demos) below this is minimal, and so is a larger gain the paired test cannot
+#: tell from noise (p >= ALPHA).
 F6B_SMALL_GAIN = 0.10
 F6B_DEFAULT_G = 5
-
-#: F7b: SS*/GMR's d_DTW "remained comparable" to SS/GMR's: within this factor either way.
-F7B_COMPARABLE = 2.0
 
 
 @dataclass(frozen=True)
@@ -57,15 +79,18 @@ class Verdict:
     Attributes
     ----------
     claim : str
-        The paper's statement, as checked here.
-    verdict : {"kept", "not kept", "not testable here"}
+        The statement as checked here.
+    verdict : {"kept", "not kept", "mixed", "not testable here"}
     numbers : str
         The values the verdict was decided from (or why it could not be).
+    quote : str
+        The paper's sentence the claim tests ("" for the tables' claims).
     """
 
     claim: str
     verdict: str
     numbers: str
+    quote: str = ""
 
     @property
     def kept(self) -> bool:
@@ -91,44 +116,74 @@ def _g(value: float) -> str:
     return f"{value:.4g}"
 
 
-def t2_cell(values, method: str, metric: str) -> Verdict:
+def _of_parts(holds: Iterable[bool]) -> str:
+    """kept when every part holds, not kept when none does, mixed otherwise."""
+    holds = list(holds)
+    return KEPT if all(holds) else NOT_KEPT if not any(holds) else MIXED
+
+
+def _paired_p(a: np.ndarray, b: np.ndarray) -> float:
+    """Two-sided p of the paired t-test of ``a`` against ``b`` (NaN with fewer than two pairs or no spread)."""
+    from scipy.stats import ttest_rel
+
+    differences = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
+    if len(differences) < 2:
+        return float("nan")
+    if np.allclose(differences, differences[0]):  # no spread: the t statistic is 0/0 or infinite
+        return 1.0 if np.allclose(differences, 0.0) else 0.0
+    return float(ttest_rel(a, b).pvalue)
+
+
+def _groups_with_values(rows) -> set:
+    if not len(rows):
+        return set()
+    finite = np.isfinite(np.asarray(rows["value"], dtype=float))
+    return set(rows.loc[finite, "group"])
+
+
+def t2_cell(values, method: str, metric: str, groups: Iterable[str] | None = None) -> Verdict:
     """Table II, one cell: on ``metric``, ``method``'s barycenter is better in arc length than in time.
 
-    Means over all (shape, demo) values of the shapes that ran in both domains (a shape that failed in one domain is
-    left out of both). Better: higher rho and snCSD, lower entropy and l2.
+    Means over all (shape, demo) values. Better: higher rho and snCSD, lower entropy and l2. ``groups``: the shapes
+    the cell needs (default: every group of ``values``); a cell short of one of them in either domain is not
+    testable (a cut sweep gets no verdict).
     """
     claim = f"T2 {method}/{metric}: arc length better than time"
+    needed = set(values["group"]) if groups is None and len(values) else set(groups or ())
     rows = _select(values, method=method, metric=metric)
-    rows = rows[np.isfinite(np.asarray(rows["value"], dtype=float))] if len(rows) else rows
-    both = set(_select(rows, domain="time")["group"]) & set(_select(rows, domain="arc_length")["group"])
-    if not both:
-        return Verdict(claim, NOT_TESTABLE, "no shape with values in both domains")
-    rows = rows[rows["group"].isin(both)]
+    have = {domain: _groups_with_values(_select(rows, domain=domain)) & needed for domain in ("time", "arc_length")}
+    if not needed or any(len(found) < len(needed) for found in have.values()):
+        return Verdict(claim, NOT_TESTABLE, f"shapes with values: time {len(have['time'])}, arc length "
+                                            f"{len(have['arc_length'])} of {len(needed)}")
+    rows = rows[rows["group"].isin(needed)]
     time, arc = (_finite(_select(rows, domain=domain)["value"]).mean() for domain in ("time", "arc_length"))
     better = (arc - time) * T2_BETTER[metric] > 0
-    numbers = f"time {_g(time)}, arc length {_g(arc)} ({len(both)} shapes)"
+    numbers = f"time {_g(time)}, arc length {_g(arc)} ({len(needed)} shapes)"
     return Verdict(claim, KEPT if better else NOT_KEPT, numbers)
 
 
-def t2_all_cells(values, methods: Sequence[str], metrics: Sequence[str] = tuple(T2_BETTER)) -> Verdict:
+def t2_all_cells(values, methods: Sequence[str], metrics: Sequence[str] = tuple(T2_BETTER),
+                 groups: Iterable[str] | None = None) -> Verdict:
     """Table II as a whole: arc length is better than time in every method x metric cell (the paper: 24 of 24).
 
-    Not testable when any cell is; not kept when a testable cell is not kept (the cells are named).
+    Not testable when any cell is (short of its shapes, ``groups``: default every group of ``values``); mixed when
+    some cells are not kept (named), not kept when none is.
     """
-    cells = {(method, metric): t2_cell(values, method, metric) for method in methods for metric in metrics}
+    groups = set(values["group"]) if groups is None and len(values) else set(groups or ())
+    cells = {(method, metric): t2_cell(values, method, metric, groups) for method in methods for metric in metrics}
     claim = f"T2: arc length better than time in all {len(cells)} cells"
     losing = [f"{method}/{metric} ({cell.numbers})" for (method, metric), cell in cells.items()
               if cell.verdict == NOT_KEPT]
-    untestable = [f"{method}/{metric}" for (method, metric), cell in cells.items() if cell.verdict == NOT_TESTABLE]
+    untestable = [f"{method}/{metric} ({cell.numbers})" for (method, metric), cell in cells.items()
+                  if cell.verdict == NOT_TESTABLE]
     kept = sum(cell.kept for cell in cells.values())
-    numbers = f"arc length better in {kept} of {len(cells)} cells"
-    if losing:
-        return Verdict(claim, NOT_KEPT, numbers + "; not in " + "; ".join(losing))
-    if len(untestable) == len(cells):
-        return Verdict(claim, NOT_TESTABLE, "no cell has values in both domains")
     if untestable:
-        return Verdict(claim, NOT_TESTABLE, numbers + "; no values for " + ", ".join(untestable))
-    return Verdict(claim, KEPT, numbers)
+        return Verdict(claim, NOT_TESTABLE, f"{len(untestable)} of {len(cells)} cells short of their "
+                                            f"{len(groups)} shapes: " + "; ".join(untestable))
+    numbers = f"arc length better in {kept} of {len(cells)} cells ({len(groups)} shapes)"
+    if losing:
+        numbers += "; not in " + "; ".join(losing)
+    return Verdict(claim, _of_parts(cell.kept for cell in cells.values()), numbers)
 
 
 def t3_order(values, metric: str, reference: str = "recordings", order: Sequence[str] = T3_ORDER) -> Verdict:
@@ -136,116 +191,185 @@ def t3_order(values, metric: str, reference: str = "recordings", order: Sequence
 
     The column read is ``<metric>_<reference>`` (every pipeline scored against the same reference set). The order is
     strict, as the paper's numbers are; the means are over all (symbol, demo) values. Not testable when a pipeline
-    of ``order`` has no value.
+    of ``order`` has no value, or values for fewer groups than another pipeline.
     """
     column = f"{metric}_{reference}"
     claim = f"T3 order on {column}: " + " > ".join(order)
-    means = {}
+    means, groups = {}, {}
     for label in order:
-        found = _finite(_select(values, label=label, metric=column)["value"])
+        rows = _select(values, label=label, metric=column)
+        found = _finite(rows["value"])
         if found.size:
-            means[label] = found.mean()
+            means[label], groups[label] = found.mean(), _groups_with_values(rows)
     shown = ", ".join(f"{label} {_g(value)}" for label, value in means.items())
     missing = [label for label in order if label not in means]
     if missing:
         return Verdict(claim, NOT_TESTABLE, f"no values for {', '.join(missing)}" + (f"; {shown}" if shown else ""))
+    every = set().union(*groups.values())
+    short = [f"{label} ({len(found)} of {len(every)} groups)" for label, found in groups.items() if found != every]
+    if short:
+        return Verdict(claim, NOT_TESTABLE, "short of groups: " + ", ".join(short))
     chain = [means[label] for label in order]
     broken = [f"{a} ({_g(means[a])}) <= {b} ({_g(means[b])})" for a, b in zip(order, order[1:], strict=False)
               if not means[a] > means[b]]
-    groups = _select(values, metric=column)["group"].nunique()
-    numbers = f"{shown} (over {groups} group(s))" + (f"; broken: {', '.join(broken)}" if broken else "")
+    numbers = f"{shown} (over {len(every)} group(s))" + (f"; broken: {', '.join(broken)}" if broken else "")
     return Verdict(claim, KEPT if all(a > b for a, b in zip(chain, chain[1:], strict=False)) else NOT_KEPT, numbers)
 
 
-def f7b_optimal_delta(values, reference: str = "recordings", fixed: str = "SS/GMR", optimal: str = "SS*/GMR") -> Verdict:
-    """Fig. 7b: each demo's optimal delta (d_H* = 4 mm) gives a lower d_H than one delta for all, its d_DTW comparable.
+def _paired(values, first: str, second: str, metric: str):
+    """Per-demo values of two pipelines on ``metric``, matched by (group, demo): two arrays, or None if any misses."""
+    tables = []
+    for label in (first, second):
+        rows = _select(values, label=label, metric=metric)
+        if not len(rows):
+            return None
+        key = rows["group"].astype(str) + "/" + rows["demo"].astype(str)
+        tables.append(dict(zip(key, np.asarray(rows["value"], dtype=float), strict=True)))
+    if set(tables[0]) != set(tables[1]):
+        return None
+    keys = sorted(tables[0])
+    a, b = (np.array([table[key] for key in keys]) for table in tables)
+    return (a, b) if np.isfinite(a).all() and np.isfinite(b).all() else None
 
-    Kept when the mean ``hausdorff_<reference>`` of ``optimal`` is below ``fixed``'s and their mean
-    ``dtw_<reference>`` are within a factor :data:`F7B_COMPARABLE` of each other.
+
+def f7b_premise(values, fixed: str = "SS/GMR", optimal: str = "SS*/GMR") -> Verdict:
+    """Fig. 7b's premise: each recording's optimal delta (d_H* = 4 mm) is smaller than the fixed delta.
+
+    Reads the ``resample_delta`` column (JSON list, one delta per demo) of ``optimal``'s rows and ``resample.delta``
+    of ``fixed``'s. Kept when every demo's delta is smaller, not kept when none is, mixed otherwise.
     """
-    claim = f"F7b: {optimal} lower d_H than {fixed}, d_DTW comparable"
-    means = {}
-    for label in (fixed, optimal):
-        for metric in ("hausdorff", "dtw"):
-            found = _finite(_select(values, label=label, metric=f"{metric}_{reference}")["value"])
-            if found.size:
-                means[label, metric] = found.mean()
-    if len(means) < 4:
-        return Verdict(claim, NOT_TESTABLE, f"values missing for {fixed} or {optimal} (d_H and d_DTW needed)")
-    ratio = means[optimal, "dtw"] / means[fixed, "dtw"]
-    lower = means[optimal, "hausdorff"] < means[fixed, "hausdorff"]
-    comparable = 1.0 / F7B_COMPARABLE <= ratio <= F7B_COMPARABLE
-    numbers = (f"d_H {fixed} {_g(means[fixed, 'hausdorff'])}, {optimal} {_g(means[optimal, 'hausdorff'])}; "
-               f"d_DTW ratio {optimal}/{fixed} {_g(ratio)} (comparable: within x{F7B_COMPARABLE:g})")
-    return Verdict(claim, KEPT if lower and comparable else NOT_KEPT, numbers)
+    claim = f"F7b premise: {optimal}'s delta* smaller than {fixed}'s fixed delta"
+    fixed_rows, optimal_rows = _select(values, label=fixed), _select(values, label=optimal)
+    if "resample.delta" not in fixed_rows or "resample_delta" not in optimal_rows or not len(optimal_rows):
+        return Verdict(claim, NOT_TESTABLE, f"no deltas for {fixed} or {optimal}", QUOTES["f7b_premise"])
+    fixed_delta = _finite(fixed_rows["resample.delta"])
+    per_run = optimal_rows.drop_duplicates(subset=[c for c in ("run", "group") if c in optimal_rows])
+    deltas = [delta for raw in per_run["resample_delta"] if isinstance(raw, str) and raw.startswith("[")
+              for delta in json.loads(raw)]
+    if not fixed_delta.size or not deltas or len(set(fixed_delta)) != 1:
+        return Verdict(claim, NOT_TESTABLE, f"no single fixed delta or no delta* ({fixed}, {optimal})",
+                       QUOTES["f7b_premise"])
+    smaller = [delta < fixed_delta[0] for delta in deltas]
+    numbers = (f"delta* {_g(min(deltas))} to {_g(max(deltas))} against the fixed {_g(fixed_delta[0])} (data unit): "
+               f"smaller on {sum(smaller)} of {len(deltas)} demos")
+    return Verdict(claim, _of_parts(smaller), numbers, QUOTES["f7b_premise"])
 
 
-def f6b_components(values, parameter: str = "align.n_components", metrics: Sequence[str] = ("hausdorff_recordings", "dtw_recordings")) -> Verdict:
+def _direction(values, claim: str, quote: str, fixed: str, optimal: str, metric: str, lower: bool) -> Verdict:
+    """``optimal``'s per-demo ``metric`` below (``lower``) or above ``fixed``'s: on every demo kept, on none not
+    kept, on some mixed; the numbers give the means, the relative change and a paired t-test over the demos."""
+    pair = _paired(values, fixed, optimal, metric)
+    if pair is None:
+        return Verdict(claim, NOT_TESTABLE, f"no per-demo {metric} of both {fixed} and {optimal} on the same demos",
+                       quote)
+    before, after = pair
+    holds = after < before if lower else after > before
+    change = after.mean() / before.mean() - 1.0
+    numbers = (f"{metric}: {fixed} {_g(before.mean())}, {optimal} {_g(after.mean())} ({change:+.1%}); "
+               f"{'lower' if lower else 'higher'} on {int(holds.sum())} of {len(holds)} demos, paired t-test "
+               f"p = {_paired_p(before, after):.2g}")
+    return Verdict(claim, _of_parts(holds), numbers, quote)
+
+
+def f7b_finer(values, reference: str = "recordings", fixed: str = "SS/GMR", optimal: str = "SS*/GMR") -> Verdict:
+    """Fig. 7b: the optimal delta gives a finer approximation, a lower d_H (``hausdorff_<reference>``), demo by demo."""
+    return _direction(values, f"F7b: {optimal} lower d_H than {fixed}", QUOTES["f7b_finer"], fixed, optimal,
+                      f"hausdorff_{reference}", lower=True)
+
+
+def f7b_dtw_direction(values, reference: str = "own", fixed: str = "SS/GMR", optimal: str = "SS*/GMR") -> Verdict:
+    """Fig. 7b: the optimal delta gives a higher d_DTW (``dtw_<reference>``), demo by demo.
+
+    The paper ties it to the number of SS samples, so the default reference is each pipeline's own processed set
+    (its SS samples: the paper's reading of Table III). "Comparable to Table III" is not judged: the ratio is in
+    the numbers.
+    """
+    return _direction(values, f"F7b: {optimal} higher d_DTW ({reference}) than {fixed}", QUOTES["f7b_dtw"], fixed,
+                      optimal, f"dtw_{reference}", lower=False)
+
+
+def f6b_components(values, parameter: str = "align.n_components",
+                   metrics: Sequence[str] = ("hausdorff_recordings", "dtw_recordings"),
+                   small_gain: float = F6B_SMALL_GAIN, alpha: float = ALPHA) -> Verdict:
     """Fig. 6b: increasing the number of GMM components G beyond the paper's G = 5 yields minimal improvements.
 
-    For every pipeline and metric, the best mean at a G above 5 improves on the mean at G = 5 by less than
-    :data:`F6B_SMALL_GAIN` (relative). Not testable without rows at G = 5 and at a larger G.
+    For every pipeline and metric: the gain of the best G above 5 over G = 5 (relative, on the mean over demos) and
+    a two-sided paired t-test of the per-demo values at those two G. A cell improves more than minimally when the
+    gain is at least ``small_gain`` and p < ``alpha``. Kept when no cell does, not kept when every cell does, mixed
+    otherwise. Not testable without rows at G = 5 and at a larger G, on the same demos, for every cell.
     """
-    claim = f"F6b: G > {F6B_DEFAULT_G} improves d_H and d_DTW by less than {F6B_SMALL_GAIN:.0%}"
+    claim = f"F6b: G > {F6B_DEFAULT_G} improves d_H and d_DTW minimally (gain < {small_gain:.0%} or p >= {alpha:g})"
+    quote = QUOTES["f6b"]
     if parameter not in values or not len(values):
-        return Verdict(claim, NOT_TESTABLE, f"no rows with {parameter}")
-    gains, missing = [], []
+        return Verdict(claim, NOT_TESTABLE, f"no rows with {parameter}", quote)
+    cells, missing = [], []
     for label in dict.fromkeys(values["label"]):
         for metric in metrics:
             rows = _select(values, label=label, metric=metric)
-            means = rows.groupby(parameter)["value"].mean().dropna()
-            larger = means[means.index > F6B_DEFAULT_G]
-            if F6B_DEFAULT_G not in means.index or larger.empty:
+            table = rows.pivot_table(index=["group", "demo"], columns=parameter, values="value", aggfunc="mean",
+                                     dropna=False) if len(rows) else None
+            larger = [g for g in (table.columns if table is not None else []) if g > F6B_DEFAULT_G]
+            if table is None or F6B_DEFAULT_G not in table.columns or not larger or table.isna().any().any():
                 missing.append(f"{label}/{metric}")
                 continue
-            base = means[F6B_DEFAULT_G]
-            gains.append((label, metric, (base - larger.min()) / base, int(larger.idxmin())))
-    if not gains:
-        return Verdict(claim, NOT_TESTABLE, f"no G = {F6B_DEFAULT_G} and larger G for {', '.join(missing) or 'any pipeline'}")
-    big = [gain for gain in gains if gain[2] >= F6B_SMALL_GAIN]
-    numbers = "; ".join(f"{label} {metric}: {gain:+.1%} at G = {g}" for label, metric, gain, g in gains)
-    if big:
-        return Verdict(claim, NOT_KEPT, numbers)
+            base = table[F6B_DEFAULT_G].to_numpy()
+            gains = {g: (base.mean() - table[g].mean()) / base.mean() for g in larger}
+            best = max(gains, key=gains.get)
+            at_best = table[best].to_numpy()
+            p = _paired_p(base, at_best)
+            more = gains[best] >= small_gain and p < alpha
+            cells.append((f"{label} {metric}: {gains[best]:+.1%} at G = {int(best)} (better on "
+                          f"{int((at_best < base).sum())} of {len(base)} demos, p = {p:.2g})", not more))
     if missing:
-        return Verdict(claim, NOT_TESTABLE, numbers + f"; no larger G for {', '.join(missing)}")
-    return Verdict(claim, KEPT, numbers)
+        return Verdict(claim, NOT_TESTABLE, f"no G = {F6B_DEFAULT_G} and larger G on the same demos for "
+                                            f"{', '.join(missing)}", quote)
+    return Verdict(claim, _of_parts(holds for _, holds in cells), "; ".join(text for text, _ in cells), quote)
 
 
-def f1b_more_demos(values, metric: str = "truth_hausdorff", parameter: str = "n_demos") -> Verdict:
-    """Fig. 1b: more demonstrations give a more accurate GMR barycenter (error to the true path).
+def f1b_more_demos(values, metric: str = "truth_hausdorff", parameter: str = "n_demos", alpha: float = ALPHA) -> Verdict:
+    """Fig. 1b: more demonstrations give a more accurate GMR barycenter (error to the true path), over seeds.
 
-    For every pipeline: the mean ``metric`` at the largest D is below the one at the smallest D, and the means fall
-    with D overall (Spearman correlation between D and the mean below zero). Not testable with fewer than two D.
+    Every group is a seed of the synthetic set. For every pipeline: the mean error over seeds falls with D (Spearman
+    correlation below zero), and the error at the largest D is below the one at the smallest D in a two-sided
+    paired t-test over the seeds (p < ``alpha``). Kept when every pipeline improves so, not kept when none does,
+    mixed otherwise. Not testable with fewer than two D, fewer than two seeds, or a seed missing at some D.
     """
     from scipy.stats import spearmanr
 
-    claim = f"F1b: more demonstrations, lower {metric}"
+    claim = f"F1b: more demonstrations, lower {metric} (over seeds)"
+    quote = QUOTES["f1b"]
     rows = _select(values, metric=metric)
     if parameter not in rows or rows[parameter].nunique() < 2:
-        return Verdict(claim, NOT_TESTABLE, f"fewer than two values of {parameter} with {metric}")
-    parts, failing = [], []
+        return Verdict(claim, NOT_TESTABLE, f"fewer than two values of {parameter} with {metric}", quote)
+    parts = []
     for label, part in rows.groupby("label", sort=False):
-        means = part.groupby(parameter)["value"].mean().dropna().sort_index()
-        if len(means) < 2:
-            return Verdict(claim, NOT_TESTABLE, f"{label}: fewer than two values of {parameter}")
+        table = part.pivot_table(index="group", columns=parameter, values="value", aggfunc="mean", dropna=False)
+        if table.shape[1] < 2 or table.shape[0] < 2 or table.isna().any().any():
+            return Verdict(claim, NOT_TESTABLE, f"{label}: {table.shape[0]} seed(s) x {table.shape[1]} D, "
+                                                "every seed at every D needed (two of each at least)", quote)
+        table = table.sort_index(axis=1)
+        means = table.mean(axis=0)
         correlation = float(spearmanr(means.index, means.to_numpy()).statistic)
-        falls = means.iloc[-1] < means.iloc[0] and correlation < 0
-        parts.append(f"{label}: D = {int(means.index[0])} {_g(means.iloc[0])} -> D = {int(means.index[-1])} "
-                     f"{_g(means.iloc[-1])}, Spearman {correlation:+.2f}")
-        if not falls:
-            failing.append(label)
-    return Verdict(claim, NOT_KEPT if failing else KEPT, "; ".join(parts))
+        first, last = table.iloc[:, 0].to_numpy(), table.iloc[:, -1].to_numpy()
+        p = _paired_p(first, last)
+        falls = correlation < 0 and last.mean() < first.mean() and p < alpha
+        parts.append((f"{label}: D = {int(means.index[0])} {_g(means.iloc[0])} -> D = {int(means.index[-1])} "
+                      f"{_g(means.iloc[-1])} (lower on {int((last < first).sum())} of {len(first)} seeds, "
+                      f"p = {p:.2g}), Spearman {correlation:+.2f}", falls))
+    return Verdict(claim, _of_parts(falls for _, falls in parts), "; ".join(text for text, _ in parts), quote)
 
 
-#: The methods of the paper's Table II (config choices of conf/align/).
+#: The methods of the paper's Table II (the ``method`` of the rows; GMR in the paper's settings is ``gmr``).
 T2_PAPER_METHODS = ("gmr", "euclidean", "dba", "softdtw", "dtwgi", "dtan")
 
 
-def paper_claims(values) -> list[Verdict]:
+def paper_claims(values, t2_groups: Iterable[str] | None = None) -> list[Verdict]:
     """Every claim the report checks, on the values of each experiment (the ``experiment`` column).
 
-    T2 on the single-pattern LASA shapes (the paper's reading); T3 against the recordings (the paper's columns) and
-    against their SS samples, on AutoLab and on the synthetic set; F7b, F6b, F1b on their own experiments.
+    T2 on the single-pattern LASA shapes (the paper's reading; ``t2_groups``: the shapes its runs expect, default
+    those with values); T3 against the same reference sets for every pipeline (the recordings and their SS samples:
+    the fair comparison), on AutoLab and on the synthetic set; F7b (premise, d_H, d_DTW), F6b, F1b on their own
+    experiments.
     """
     from lfd.report.tables import MULTI_PATTERN_SHAPES
 
@@ -257,11 +381,14 @@ def paper_claims(values) -> list[Verdict]:
     t2 = part("t2")
     if len(t2):
         t2 = t2[~t2["group"].isin(MULTI_PATTERN_SHAPES)]
-    verdicts = [t2_all_cells(t2, T2_PAPER_METHODS)]
+    groups = None if t2_groups is None else set(t2_groups) - set(MULTI_PATTERN_SHAPES)
+    verdicts = [t2_all_cells(t2, T2_PAPER_METHODS, groups=groups)]
     for experiment, name in (("t3", "AutoLab"), ("t3_synthetic", "synthetic")):
         for reference in ("recordings", "ss"):
             for metric in ("hausdorff", "dtw"):
                 verdict = t3_order(part(experiment), metric, reference)
                 verdicts.append(Verdict(f"{verdict.claim} ({name})", verdict.verdict, verdict.numbers))
-    verdicts += [f7b_optimal_delta(part("f7b")), f6b_components(part("f6b")), f1b_more_demos(part("f1b"))]
+    f7b = part("f7b")
+    verdicts += [f7b_premise(f7b), f7b_finer(f7b), f7b_dtw_direction(f7b), f6b_components(part("f6b")),
+                 f1b_more_demos(part("f1b"))]
     return verdicts

@@ -21,14 +21,17 @@ import numpy as np
 from lfd.report import claims, figures, pose
 from lfd.report.runs import status_section
 from lfd.report.tables import (
-    COMPARISON_COLUMNS,
     METHOD_NAMES,
     METRIC_NAMES,
     MULTI_PATTERN_SHAPES,
     PAPER_T1,
     PAPER_T3,
+    T2_COLUMNS,
     T2_TOLERANCE,
+    T3_COLUMNS,
+    T3_RATIO_FACTOR,
     demo_values,
+    l2_spread,
     markdown_table,
     mean_std,
     read_runs,
@@ -36,6 +39,7 @@ from lfd.report.tables import (
     summary,
     t2_comparison,
     t3_comparison,
+    t3_ratios,
 )
 
 __all__ = ["write_report"]
@@ -45,6 +49,9 @@ T3_LABELS = list(claims.T3_ORDER)
 SYNCHRONY = ["rho", "entropy", "sncsd", "l2"]
 #: d_H and d_DTW (root form, the paper's columns; and squared) of every pipeline against the same reference set.
 REFERENCES = {"recordings": "the recordings as loaded", "ss": "their spatial samples (the same for every pipeline)"}
+#: The paper's reading of Table III: each pipeline against its own processed set (lfd.pipeline.measure.processed_set).
+OWN = ("own", "each pipeline's own processed set (the paper's reading: the recordings for TIME/GMR, the DTW-aligned "
+              "set for DTW/GMR, the SS samples for SS/GMR, the 150 smoothed points for SS/DTAN)")
 GEOMETRY = ["hausdorff_recordings", "dtw_recordings"]
 TRUTH = ["hausdorff_truth", "dtw_truth"]
 
@@ -152,7 +159,20 @@ def _methods(values, preferred: list[str]) -> list[str]:
 
 
 def _verdict_line(verdict: claims.Verdict) -> str:
-    return f"{verdict.claim}: **{verdict.verdict}** ({verdict.numbers})."
+    quote = f' The paper: "{verdict.quote}"' if verdict.quote else ""
+    return f"{verdict.claim}: **{verdict.verdict}** ({verdict.numbers}).{quote}"
+
+
+def _expected_groups(table, experiment: str) -> set:
+    """The groups the runs of ``experiment`` hold or expect (their ``run.json``), so that a cut run shows as short."""
+    part = table[table["experiment"] == experiment] if "experiment" in table else table.iloc[0:0]
+    groups = set(part["group"].dropna().astype(str))
+    runs = set(part["run"]) if "run" in part else set()
+    status = table.attrs.get("completeness")
+    for run in getattr(status, "runs", ()):
+        if run.run in runs and run.groups:
+            groups |= set(run.groups)
+    return groups
 
 
 def _num(value: float, digits: int = 3) -> str:
@@ -160,7 +180,8 @@ def _num(value: float, digits: int = 3) -> str:
 
 
 def _t2_table(rows: list[dict], methods: list[str], with_paper: bool) -> str:
-    """Table II: one line per (metric, domain), one column per method; cells off the paper's tolerance marked."""
+    """Table II: one line per (metric, domain), one column per method; cells off the paper's tolerance marked, and
+    "n/a" (with its shape count) for a cell short of the shapes its runs expect."""
     by_key = {(row["method"], row["domain"], row["metric"]): row for row in rows}
     lines = []
     for metric in SYNCHRONY:
@@ -168,21 +189,51 @@ def _t2_table(rows: list[dict], methods: list[str], with_paper: bool) -> str:
             line = [METRIC_NAMES[metric], "t" if domain == "time" else "s"]
             for method in methods:
                 row = by_key[method, domain, metric]
+                if row["shapes"] < row["expected_shapes"]:
+                    line.append(f"n/a ({row['shapes']} of {row['expected_shapes']} shapes)")
+                    continue
                 cell = f"{_num(row['mean'])} ± {_num(row['std'], 4)}"
                 if with_paper and np.isfinite(row["paper_mean"]):
                     mark = " ✗" if row["within_tolerance"] is False else ""
                     cell += f" (paper {row['paper_mean']:g} ± {row['paper_std']:g}){mark}"
                 line.append(cell)
             lines.append(line)
-    lines.append(["shapes", "", *[str(by_key[method, "time", "rho"]["shapes"]) for method in methods]])
+    for domain in ("time", "arc_length"):
+        lines.append([f"shapes ({'t' if domain == 'time' else 's'})", "",
+                      *[str(min(by_key[method, domain, metric]["shapes"] for metric in SYNCHRONY)) for method in methods]])
     return markdown_table(["metric", "domain", *[_name(method) for method in methods]], lines)
 
 
-def _t2(part, saver, root) -> str:
+def _t2_inputs(part, methods: list[str]) -> str:
+    """What each method saw in each domain, from the rows' settings (the T2 reading's per-method inputs)."""
+    ok = part[part["error"] == ""]
+    described = []
+    for method in methods:
+        cells = []
+        for domain, name in (("time", "t"), ("arc_length", "s")):
+            rows = ok[(ok["method"] == method) & (ok["domain"] == domain)]
+            if not len(rows):
+                continue
+            points = _setting(rows, "resample.n_points", "")
+            if domain == "time":
+                cells.append(f"{name}: {points or '?'} points uniform in time")
+            else:
+                cells.append(f"{name}: " + (f"SS curves resampled to {points} points in arc length" if points
+                                            else "the SS samples"))
+        if cells:
+            described.append(f"{_name(method)} ({', '.join(cells)})")
+    return "; ".join(described)
+
+
+def _t2(part, saver, root, groups=None) -> str:
     values = demo_values(part)
     single = values[~values["group"].isin(MULTI_PATTERN_SHAPES)] if len(values) else values
     methods = _methods(values, T2_METHODS)
-    rows = t2_comparison(values, methods)
+    groups = _expected_groups(part, "t2") if groups is None else set(groups)
+    single_groups = {group for group in groups if group not in MULTI_PATTERN_SHAPES}
+    rows = t2_comparison(values, methods, groups=groups)
+    expected = rows[0]["expected_shapes"] if rows else 0
+    short = [row for row in rows if row["shapes"] < row["expected_shapes"]]
     extra = [method for method in methods if method not in T2_METHODS]
     dtan = part[part["method"] == "dtan"]
     against = _setting(part, "synchrony_against", "demos")
@@ -191,20 +242,23 @@ def _t2(part, saver, root) -> str:
     text = [
         f"Synchrony of {compared} with the method's barycenter, both resampled to "
         f"{_setting(part, 'synchrony_points')} points; mean ± std over all (shape, demo) values of the "
-        f"{len(set(single['group'])) if len(single) else 0} single-pattern LASA shapes that ran in both domains "
-        "(the paper's reading; Multi_Models_1-4 left out, row 'shapes' per method); t = uniform normalized time, "
-        "s = spatial sampling (delta = 0.02 in the unit box). Better: higher rho and snCSD, lower H and l2 (a sum "
+        f"{expected} single-pattern LASA shapes the runs expect (the paper's reading; Multi_Models_1-4 left out; "
+        "rows 'shapes': how many each column has"
+        + (f"; {len(short)} cell(s) short of them show n/a and get no verdict" if short else "") + "); "
+        "t = uniform normalized time, s = spatial sampling (delta = 0.02 in the unit box). What each method saw: "
+        f"{_t2_inputs(part, methods)}. Better: higher rho and snCSD, lower H and l2 (a sum "
         f"over the points). ✗: more than the tolerance (rho ± {T2_TOLERANCE['rho']}, H ± {T2_TOLERANCE['entropy']}, "
         f"snCSD ± {T2_TOLERANCE['sncsd']}) from the paper. DTAN: loss {_setting(dtan, 'align.loss')}, "
         f"{_setting(dtan, 'align.epochs')} epochs"
         + (f"; {', '.join(_name(m) for m in extra)}: not in the paper (no paper numbers)." if extra else ".") + "\n",
         _t2_table(rows, methods, with_paper=True),
         "",
-        _verdict_line(claims.t2_all_cells(single, T2_METHODS)),
+        _verdict_line(claims.t2_all_cells(single, T2_METHODS, groups=single_groups)),
         "",
     ]
     for method in extra:  # not a claim of the paper: the same test on a column it does not have
-        text += [f"{_name(method)} (not in the paper): " + _verdict_line(claims.t2_all_cells(single, [method])), ""]
+        text += [f"{_name(method)} (not in the paper): "
+                 + _verdict_line(claims.t2_all_cells(single, [method], groups=single_groups)), ""]
     text += [
         saver.save(
             figures.boxes_time_vs_arc_length(single, SYNCHRONY, methods, {**METHOD_NAMES, **METRIC_NAMES}),
@@ -219,9 +273,9 @@ def _t2(part, saver, root) -> str:
             f"### T2 over all {values['group'].nunique()} shapes (extra, not the paper's reading)\n",
             f"The same metrics with {', '.join(multi)} included (several motions per shape, which normalized time "
             "or arc length pair up point by point although they are not alike).\n",
-            _t2_table(t2_comparison(values, methods, single_pattern=False), methods, with_paper=False),
+            _t2_table(t2_comparison(values, methods, single_pattern=False, groups=groups), methods, with_paper=False),
             "",
-            _verdict_line(claims.t2_all_cells(values, T2_METHODS)),
+            _verdict_line(claims.t2_all_cells(values, T2_METHODS, groups=groups)),
             "",
         ]
     return "\n".join(text)
@@ -283,6 +337,17 @@ def _t3(part, saver, root, truth: bool = False) -> str:
         text += [f"Against {what}:\n", _t3_table(values, labels, reference, with_paper=not truth), ""]
         for metric in ("hausdorff", "dtw"):
             text += [_verdict_line(claims.t3_order(values, metric, reference)), ""]
+    reference, what = OWN
+    if len(values) and (values["metric"] == f"hausdorff_{reference}").any():
+        text += [f"**The paper's reading** (not a fair comparison, no verdict): against {what}. d_DTW, a sum over "
+                 "the DTW path, then shrinks with the number of samples each pipeline kept (about 10^4 recorded "
+                 "against about 150), which is the pattern of the paper's Table III.\n",
+                 _t3_table(values, labels, reference, with_paper=not truth), ""]
+        if not truth:
+            ratios = t3_ratios(t3_comparison(values, labels, [reference]))
+            text += ["Each pipeline's d_DTW over TIME/GMR's in this reading, against the paper's: " + "; ".join(
+                f"{label} {ours:.3g} (paper {paper:.3g}, x{ours / paper:.2f})" for label, ours, paper, _ in ratios)
+                + f"; within a factor {T3_RATIO_FACTOR:g} for {sum(r[3] for r in ratios)} of {len(ratios)}.", ""]
     if truth:
         lines = []
         for column in ("hausdorff_truth", "dtw_truth", "dtw_squared_truth"):
@@ -336,8 +401,12 @@ def _f7b(part, saver, root) -> str:
     ok = part[part["error"] == ""]
     values = demo_values(part)
     labels = _labels(ok, ["SS/GMR", "SS*/GMR"])
-    text = [_values_table(values, ["label"], GEOMETRY + ["dtw_squared_recordings"]), "",
-            _verdict_line(claims.f7b_optimal_delta(values)), ""]
+    own = ["hausdorff_own", "dtw_own"] if len(values) and (values["metric"] == "dtw_own").any() else []
+    text = [_values_table(values, ["label"], GEOMETRY + ["dtw_squared_recordings", *own]), "",
+            "The paper's sentence, in three parts tested separately (d_H against the recordings; d_DTW against each "
+            "pipeline's own SS samples, where more samples mean a longer DTW sum):", "",
+            *[f"- {_verdict_line(verdict)}" for verdict in
+              (claims.f7b_premise(values), claims.f7b_finer(values), claims.f7b_dtw_direction(values))], ""]
     deltas = []
     for _, row in ok.iterrows():
         if isinstance(row.get("resample_delta"), str) and row.get("resample") == "ss_optimal":
@@ -393,47 +462,73 @@ def _experiment(values, name: str):
     return values[values["experiment"] == name] if len(values) and "experiment" in values else values.iloc[0:0]
 
 
-def _fidelity(values) -> str:
-    """The report's opening: each claim's verdict, and how many table cells fall within tolerance of the paper."""
-    lines = [markdown_table(["claim", "verdict", "numbers"],
-                            [[v.claim, f"**{v.verdict}**", v.numbers.replace("|", "/")] for v in claims.paper_claims(values)]),
+def _fidelity(values, t2_groups: set | None = None) -> str:
+    """The report's opening: each claim's verdict, and how many table cells fall within tolerance of the paper.
+
+    ``t2_groups``: the shapes the T2 runs expect (a cell short of them is n/a and counts as no verdict).
+    """
+    verdicts = claims.paper_claims(values, t2_groups=t2_groups)
+    lines = [markdown_table(["claim", "verdict", "numbers", "the paper's sentence"],
+                            [[v.claim, f"**{v.verdict}**", v.numbers.replace("|", "/"),
+                              f'"{v.quote}"' if v.quote else ""] for v in verdicts]),
              ""]
     t2 = _experiment(values, "t2")
     if len(t2):
-        rows = t2_comparison(t2, _methods(t2, T2_METHODS))
-        scored = [row for row in rows if isinstance(row["within_tolerance"], bool)]
+        rows = t2_comparison(t2, _methods(t2, T2_METHODS), groups=t2_groups)
+        paper_cells = [row for row in rows if row["method"] in T2_METHODS and row["metric"] in T2_TOLERANCE]
+        scored = [row for row in paper_cells if isinstance(row["within_tolerance"], bool)]
         within = [row for row in scored if row["within_tolerance"]]
-        missing = [row for row in rows if row["method"] in T2_METHODS and row["metric"] in T2_TOLERANCE
-                   and not isinstance(row["within_tolerance"], bool)]
+        short = [row for row in paper_cells if not isinstance(row["within_tolerance"], bool)]
+        expected = paper_cells[0]["expected_shapes"] if paper_cells else 0
         lines.append(
-            f"**T2 (paper reading, {max(row['shapes'] for row in rows)} single-pattern shapes): {len(within)} of "
-            f"{len(scored) + len(missing)} rho/H/snCSD cells within tolerance of the paper** (rho ± "
-            f"{T2_TOLERANCE['rho']}, H ± {T2_TOLERANCE['entropy']}, snCSD ± {T2_TOLERANCE['sncsd']}, on the mean)."
+            f"**T2 (paper reading, {expected} single-pattern shapes expected): {len(within)} of {len(paper_cells)} "
+            f"rho/H/snCSD cells within tolerance of the paper** (rho ± {T2_TOLERANCE['rho']}, H ± "
+            f"{T2_TOLERANCE['entropy']}, snCSD ± {T2_TOLERANCE['sncsd']}, on the mean)"
+            + (f"; {len(short)} cell(s) n/a, short of their shapes: no count can be claimed for them." if short
+               else ".")
         )
         off = [f"{_name(row['method'])} {METRIC_NAMES[row['metric']]} "
                f"{'t' if row['domain'] == 'time' else 's'}: {row['mean']:.4f} vs paper {row['paper_mean']:g} "
                f"({row['mean'] - row['paper_mean']:+.4f})" for row in scored if not row["within_tolerance"]]
-        off += [f"{_name(row['method'])} {METRIC_NAMES[row['metric']]}: no value" for row in missing]
+        off += [f"{_name(row['method'])} {METRIC_NAMES[row['metric']]} {'t' if row['domain'] == 'time' else 's'}: "
+                f"n/a ({row['shapes']} of {row['expected_shapes']} shapes)" for row in short]
         if off:
             lines.append("Not within tolerance: " + "; ".join(off) + ".")
-        ratios = [row["ratio"] for row in rows if row["metric"] == "l2" and np.isfinite(row["ratio"])]
+        ratios = [row["ratio"] for row in rows if row["metric"] == "l2" and np.isfinite(row["ratio"])
+                  and row["shapes"] == row["expected_shapes"]]
         if ratios:
-            lines.append(f"l2 against the paper's, as a ratio (its scale is unresolved: the paper does not say how "
-                         f"l2 was normalized): {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} cells.")
+            cv = l2_spread([row for row in rows if row["shapes"] == row["expected_shapes"]], T2_METHODS)
+            lines.append(
+                "l2: its scale is unresolved (the paper does not say how l2 was normalized; mean over the paper's "
+                f"as a ratio: {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} cells). Its spread is "
+                "comparable: coefficient of variation (std / mean, averaged over the methods) "
+                + ", ".join(f"{'t' if domain == 'time' else 's'} {ours:.2f} (paper {paper:.2f})"
+                            for domain, (ours, paper) in cv.items()) + ".")
         lines.append("")
     for experiment in ("t3",):  # the synthetic T3 has no paper numbers
         part = _experiment(values, experiment)
         if not len(part):
             continue
-        rows = [row for row in t3_comparison(part, _labels(part, T3_LABELS)) if isinstance(row["within_tolerance"], bool)]
-        if rows:
-            inside = [row for row in rows if row["within_tolerance"]]
+        rows = t3_comparison(part, _labels(part, T3_LABELS))
+        for reading, what in (("same reference", "every pipeline against the same sets (the fair comparison)"),
+                              ("paper", "each pipeline against its own processed set (the paper's reading)")):
+            scored = [row for row in rows if row["reading"] == reading and isinstance(row["within_tolerance"], bool)]
+            if not scored:
+                continue
+            inside = [row for row in scored if row["within_tolerance"]]
             lines.append(
-                f"**{experiment}: {len(inside)} of {len(rows)} d_H / d_DTW cells within the paper's mean ± std** "
-                "(its spread over 21 symbols): " + "; ".join(
+                f"**{experiment}, {what}: {len(inside)} of {len(scored)} d_H / d_DTW cells within the paper's mean ± "
+                "std** (its spread over 21 symbols): " + "; ".join(
                     f"{row['method']} {METRIC_NAMES[row['metric']]} vs {row['domain']} {row['mean']:.3g} "
-                    f"(paper {row['paper_mean']:g}){'' if row['within_tolerance'] else ' ✗'}" for row in rows) + ".")
-            lines.append("")
+                    f"(paper {row['paper_mean']:g}){'' if row['within_tolerance'] else ' ✗'}" for row in scored) + ".")
+        ratios = t3_ratios(rows)
+        if ratios:
+            lines.append(
+                f"**{experiment}, the paper's reading: d_DTW over TIME/GMR's within a factor {T3_RATIO_FACTOR:g} of the "
+                f"paper's for {sum(r[3] for r in ratios)} of {len(ratios)} pipelines**: " + "; ".join(
+                    f"{label} {ours:.3g} (paper {paper:.3g}, x{ours / paper:.2f}){'' if within else ' ✗'}"
+                    for label, ours, paper, within in ratios) + ".")
+        lines.append("")
     return "\n".join(lines)
 
 
@@ -505,9 +600,11 @@ def _deviations(table, values) -> str:
             "(21 known paths) stands in for the breadth, with errors to the true path.")
     if len(t3):
         items.append(
-            "**T3's reference set**: the paper does not say what d_H and d_DTW compare the barycenter with; here "
-            "every pipeline is scored against the same sets, the recordings as loaded (the verdicts of the summary) "
-            "and their SS samples, both shown.")
+            "**T3's reference set**: the paper does not say what d_H and d_DTW compare the barycenter with. Every "
+            "pipeline is scored against the same sets, the recordings as loaded (the verdicts of the summary) and "
+            "their SS samples; the paper's reading (each pipeline against its own processed set, whose d_DTW sums "
+            "over far fewer path steps for the SS pipelines) is shown beside the paper's cells without a verdict, as "
+            "it is how the paper's 15x smaller d_DTW of the SS pipelines comes about, not a fair comparison.")
     failed = table[table["error"] != ""]
     if len(failed):
         items.append(f"**{len(failed)} group(s) failed** (listed under 'Failed groups'); every table compares only "
@@ -529,20 +626,21 @@ def _t1_note(rows) -> str:
             "0.0033, ss_0.001 0.0125).")
 
 
-def _write_comparisons(values, out: Path) -> list[Path]:
-    """docs/t2_paper_comparison.csv and docs/t3_paper_comparison.csv, from the values of the runs."""
+def _write_comparisons(values, out: Path, t2_groups: set | None = None) -> list[Path]:
+    """docs/t2_paper_comparison.csv (with each cell's shape count) and docs/t3_paper_comparison.csv (both readings,
+    named in its ``reading`` column), from the values of the runs."""
     import pandas as pd
 
     written = []
     t2, t3 = _experiment(values, "t2"), _experiment(values, "t3")
     if len(t2):
-        rows = t2_comparison(t2, _methods(t2, T2_METHODS))
+        rows = t2_comparison(t2, _methods(t2, T2_METHODS), groups=t2_groups)
         written.append(out / "t2_paper_comparison.csv")
-        pd.DataFrame(rows)[COMPARISON_COLUMNS].to_csv(written[-1], index=False)
+        pd.DataFrame(rows)[T2_COLUMNS].to_csv(written[-1], index=False)
     if len(t3):
         rows = t3_comparison(t3, _labels(t3, T3_LABELS))
         written.append(out / "t3_paper_comparison.csv")
-        pd.DataFrame(rows, columns=COMPARISON_COLUMNS).to_csv(written[-1], index=False)
+        pd.DataFrame(rows, columns=T3_COLUMNS).to_csv(written[-1], index=False)
     return written
 
 
@@ -581,8 +679,9 @@ def write_report(
     paper = bool(set(table["experiment"].dropna().astype(str)) & set(PAPER_EXPERIMENTS))
     lines = [f"# {title}", ""]
     if paper:
-        lines += ["## Fidelity to the paper", "", _fidelity(values), ""]
-        _write_comparisons(values, out)
+        t2_groups = _expected_groups(table, "t2") if "t2" in set(table["experiment"].dropna().astype(str)) else None
+        lines += ["## Fidelity to the paper", "", _fidelity(values, t2_groups), ""]
+        _write_comparisons(values, out, t2_groups)
     lines += [preamble, "" if preamble else "",
               f"Source: `{root}`: {table['run'].nunique()} run(s), {len(table)} group rows, {len(failed)} failed.", "",
               "## Run status", "", status_section(status), ""]

@@ -22,8 +22,13 @@ __all__ = [
     "PAPER_T2",
     "PAPER_T3",
     "T2_BETTER",
+    "T2_COLUMNS",
     "T2_TOLERANCE",
+    "T3_COLUMNS",
+    "T3_RATIO_FACTOR",
+    "T3_READINGS",
     "demo_values",
+    "l2_spread",
     "markdown_table",
     "mean_std",
     "read_runs",
@@ -31,6 +36,7 @@ __all__ = [
     "summary",
     "t2_comparison",
     "t3_comparison",
+    "t3_ratios",
 ]
 
 METRIC_NAMES = {
@@ -48,6 +54,9 @@ METRIC_NAMES = {
     "hausdorff_ss": "d_H vs SS",
     "dtw_ss": "d_DTW vs SS",
     "dtw_squared_ss": "d_DTW² vs SS",
+    "hausdorff_own": "d_H vs own set",
+    "dtw_own": "d_DTW vs own set",
+    "dtw_squared_own": "d_DTW² vs own set",
     "hausdorff_truth": "d_H to truth",
     "dtw_truth": "d_DTW to truth",
     "dtw_squared_truth": "d_DTW² to truth",
@@ -63,6 +72,15 @@ T2_TOLERANCE = {"rho": 0.002, "entropy": 0.01, "sncsd": 0.005}
 
 #: Columns of docs/t2_paper_comparison.csv and docs/t3_paper_comparison.csv.
 COMPARISON_COLUMNS = ["method", "domain", "metric", "mean", "std", "paper_mean", "paper_std", "within_tolerance"]
+#: docs/t2_paper_comparison.csv: with each cell's shape count and the count its reading expects.
+T2_COLUMNS = [*COMPARISON_COLUMNS, "shapes", "expected_shapes"]
+#: docs/t3_paper_comparison.csv: the reading first, then each d_H / d_DTW mean over TIME/GMR's, beside the paper's.
+T3_COLUMNS = ["reading", *COMPARISON_COLUMNS, "ratio_to_time_gmr", "paper_ratio_to_time_gmr"]
+#: T3's readings, by reference set: the same sets for every pipeline (the fair comparison, which the verdicts use),
+#: or each pipeline against its own processed set (how the paper's Table III fits).
+T3_READINGS = {"recordings": "same reference", "ss": "same reference", "own": "paper"}
+#: In the paper's reading, each pipeline's d_DTW over TIME/GMR's should come within this factor of the paper's.
+T3_RATIO_FACTOR = 1.5
 
 #: Paper Table I: elapsed time per trajectory [s], mean and std (the authors' machine).
 PAPER_T1 = {
@@ -152,48 +170,82 @@ def spread(values) -> tuple[float, float, int]:
     return float(values.mean()), float(values.std()), int(values.size)
 
 
-def t2_comparison(values, methods: Sequence[str], single_pattern: bool = True) -> list[dict]:
+def t2_comparison(values, methods: Sequence[str], single_pattern: bool = True, groups=None) -> list[dict]:
     """Table II beside the paper's, one dict per (method, domain, metric): the rows of docs/t2_paper_comparison.csv.
 
-    Means and stds over all (shape, demo) values of the single-pattern shapes that ran in both domains
-    (:data:`MULTI_PATTERN_SHAPES` left out). ``within_tolerance`` is True or False for rho, H and snCSD
-    (:data:`T2_TOLERANCE`), ``"n/a"`` for l2 (its scale is unresolved: ``ratio`` to the paper's instead) and for a
-    method the paper has no column for. Extra keys: ``shapes`` (how many), ``ratio`` (mean / paper mean).
-    ``single_pattern=False`` keeps every shape (the 30-shape table).
+    Means and stds over all (shape, demo) values of the single-pattern shapes (:data:`MULTI_PATTERN_SHAPES` left
+    out). A cell needs every shape of ``groups`` (the shapes its runs expect; default: every shape with a value in
+    ``values``): ``shapes`` is how many it has, ``expected_shapes`` how many it needs. ``within_tolerance`` is True
+    or False for rho, H and snCSD (:data:`T2_TOLERANCE`) in a cell with all its shapes, ``"n/a"`` in a cell short of
+    them, for l2 (its scale is unresolved: ``ratio`` to the paper's instead) and for a method the paper has no
+    column for. Extra key ``ratio`` (mean / paper mean). ``single_pattern=False`` keeps every shape (the 30-shape
+    table).
     """
     out = []
+    keep = (lambda names: {name for name in names if name not in MULTI_PATTERN_SHAPES}) if single_pattern else set
     single = values[~values["group"].isin(MULTI_PATTERN_SHAPES)] if len(values) and single_pattern else values
+    expected = keep(groups) if groups is not None else keep(_with_values(single))
     for method in methods:
         rows = single[single["method"] == method] if len(single) else single
-        both = set(rows.loc[rows["domain"] == "time", "group"]) & set(rows.loc[rows["domain"] == "arc_length", "group"])
-        rows = rows[rows["group"].isin(both)] if len(rows) else rows
         for domain_index, domain in enumerate(("time", "arc_length")):
             for metric in PAPER_T2:
                 part = rows[(rows["domain"] == domain) & (rows["metric"] == metric)] if len(rows) else rows
+                shapes = _with_values(part) & expected
+                part = part[part["group"].isin(shapes)] if len(part) else part
                 mean, std, _ = spread(part["value"] if len(part) else [])
                 paper = PAPER_T2[metric].get(method)
                 paper_mean, paper_std = paper[domain_index] if paper else (float("nan"), float("nan"))
-                if metric in T2_TOLERANCE and paper and np.isfinite(mean):
+                complete = bool(expected) and len(shapes) == len(expected)
+                if metric in T2_TOLERANCE and paper and complete and np.isfinite(mean):
                     within = bool(abs(mean - paper_mean) <= T2_TOLERANCE[metric] + 1e-12)
                 else:
                     within = "n/a"
                 out.append({"method": method, "domain": domain, "metric": metric, "mean": mean, "std": std,
                             "paper_mean": paper_mean, "paper_std": paper_std, "within_tolerance": within,
-                            "shapes": len(both), "ratio": mean / paper_mean if paper else float("nan")})
+                            "shapes": len(shapes), "expected_shapes": len(expected),
+                            "ratio": mean / paper_mean if paper else float("nan")})
     return out
 
 
-def t3_comparison(values, labels: Sequence[str], references: Sequence[str] = ("recordings", "ss")) -> list[dict]:
-    """Table III beside the paper's, one dict per (pipeline, reference set, metric): docs/t3_paper_comparison.csv.
+def _with_values(rows) -> set:
+    """The groups with at least one finite value in ``rows``."""
+    if not len(rows):
+        return set()
+    return set(rows.loc[np.isfinite(np.asarray(rows["value"], dtype=float)), "group"])
 
-    ``domain`` holds the reference set the barycenters were scored against (the recordings, or their SS samples);
-    d_H is in 1e-2 of the data unit, as the paper's. The paper's numbers (over 21 symbols) are put beside both
-    reference sets; ``within_tolerance``: the mean lies within the paper's mean +- its std (its spread over
-    symbols), ``"n/a"`` where the paper has no number (d_DTW squared, an extra pipeline).
+
+def l2_spread(rows: Sequence[dict], methods: Sequence[str]) -> dict[str, tuple[float, float]]:
+    """l2's coefficient of variation (std / mean over the (shape, demo) values), per domain, here and in the paper.
+
+    Its scale cannot be read from the paper (how l2 was normalized is not said), its spread can. Each domain's value
+    is the mean over ``methods`` of each cell's std / mean, from the rows of :func:`t2_comparison`; the paper's
+    from :data:`PAPER_T2` for the methods it has. Returns domain -> (lfd's, the paper's); NaN where no cell is.
+    """
+    out = {}
+    for domain_index, domain in enumerate(("time", "arc_length")):
+        ours = [row["std"] / row["mean"] for row in rows if row["metric"] == "l2" and row["domain"] == domain
+                and row["method"] in methods and np.isfinite(row["mean"]) and row["mean"] != 0]
+        paper = [PAPER_T2["l2"][method][domain_index][1] / PAPER_T2["l2"][method][domain_index][0]
+                 for method in methods if method in PAPER_T2["l2"]]
+        out[domain] = (float(np.mean(ours)) if ours else float("nan"), float(np.mean(paper)) if paper else float("nan"))
+    return out
+
+
+def t3_comparison(values, labels: Sequence[str], references: Sequence[str] = ("recordings", "ss", "own")) -> list[dict]:
+    """Table III beside the paper's, one dict per (reference set, pipeline, metric): docs/t3_paper_comparison.csv.
+
+    ``reading`` names how the barycenters were scored (:data:`T3_READINGS`): ``same reference`` (every pipeline
+    against the same set: ``domain`` ``recordings``, the recordings as loaded, or ``ss``, their SS samples) or
+    ``paper`` (``domain`` ``own``: each pipeline against its own processed set, how the paper's Table III fits). d_H
+    is in 1e-2 of the data unit, as the paper's. The paper's numbers (over 21 symbols) are put beside every reading;
+    ``within_tolerance``: the mean lies within the paper's mean +- its std (its spread over symbols), ``"n/a"`` where
+    the paper has no number (d_DTW squared, an extra pipeline). ``ratio_to_time_gmr``: the mean over TIME/GMR's in
+    the same reading and metric, beside the paper's (NaN without TIME/GMR or a paper number).
     """
     out = []
-    for label in labels:
-        for reference in references:
+    for reference in references:
+        base = {}
+        for label in labels:
             for metric in ("hausdorff", "dtw", "dtw_squared"):
                 column = f"{metric}_{reference}"
                 part = values[(values["label"] == label) & (values["metric"] == column)] if len(values) else values
@@ -204,9 +256,35 @@ def t3_comparison(values, labels: Sequence[str], references: Sequence[str] = ("r
                 paper = PAPER_T3.get(metric, {}).get(label)
                 paper_mean, paper_std = paper if paper else (float("nan"), float("nan"))
                 within = bool(abs(mean * scale - paper_mean) <= paper_std) if paper else "n/a"
-                out.append({"method": label, "domain": reference, "metric": metric, "mean": mean * scale,
-                            "std": std * scale, "paper_mean": paper_mean, "paper_std": paper_std,
-                            "within_tolerance": within})
+                out.append({"reading": T3_READINGS.get(reference, reference), "method": label, "domain": reference,
+                            "metric": metric, "mean": mean * scale, "std": std * scale, "paper_mean": paper_mean,
+                            "paper_std": paper_std, "within_tolerance": within})
+                if label == "TIME/GMR":
+                    base[metric] = out[-1]
+        for row in out:
+            if row["domain"] != reference:
+                continue
+            first = base.get(row["metric"])
+            paper_first = PAPER_T3.get(row["metric"], {}).get("TIME/GMR")
+            row["ratio_to_time_gmr"] = row["mean"] / first["mean"] if first else float("nan")
+            row["paper_ratio_to_time_gmr"] = (row["paper_mean"] / paper_first[0] if paper_first
+                                              and np.isfinite(row["paper_mean"]) else float("nan"))
+    return out
+
+
+def t3_ratios(rows: Sequence[dict], reading: str = "paper", metric: str = "dtw",
+              factor: float = T3_RATIO_FACTOR) -> list[tuple[str, float, float, bool]]:
+    """Each pipeline's ``metric`` over TIME/GMR's in one reading of :func:`t3_comparison`, against the paper's.
+
+    Returns (pipeline, lfd's ratio, the paper's ratio, whether they are within ``factor`` of each other), for the
+    pipelines the paper has.
+    """
+    out = []
+    for row in rows:
+        if row["reading"] == reading and row["metric"] == metric and np.isfinite(row["paper_ratio_to_time_gmr"]):
+            ours, paper = row["ratio_to_time_gmr"], row["paper_ratio_to_time_gmr"]
+            within = bool(np.isfinite(ours) and ours > 0 and 1.0 / factor <= ours / paper <= factor)
+            out.append((row["method"], ours, paper, within))
     return out
 
 
