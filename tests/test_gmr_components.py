@@ -11,7 +11,7 @@ from omegaconf import OmegaConf
 from sklearn.mixture import GaussianMixture
 
 from lfd.align import GMR, Euclidean
-from lfd.align.gmr import AUTO_COMPONENTS, PAPER
+from lfd.align.gmr import AUTO_COMPONENTS, AUTO_ROWS, PAPER
 from lfd.cli import conf_dir
 from lfd.demos import Demo, DemoError, DemoSet
 from lfd.pipeline import instantiate
@@ -53,9 +53,10 @@ def test_align_n_components_15_fits_15_components():
 
 
 def test_auto_is_the_count_of_least_bic():
-    demos = _loops(n=60)
+    demos = _loops(n=500)  # 1521 rows: BIC on every second one (at most AUTO_ROWS)
     alignment = GMR(phase="time").fit(demos)
-    rows = _rows(demos)
+    rows = _rows(demos)[::2]
+    assert len(rows) <= AUTO_ROWS < 2 * len(rows)
     bic = {k: GaussianMixture(n_components=k, covariance_type="full", init_params="kmeans", max_iter=150,
                               random_state=0).fit(rows).bic(rows) for k in AUTO_COMPONENTS}
     assert alignment.learned["n_components"] == min(bic, key=bic.get)

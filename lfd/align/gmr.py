@@ -5,7 +5,8 @@ mean of ``x`` at ``n_points`` phases in [0, 1], and its conditional covariance c
 
 - ``mixture="gaussian"`` (the default): scikit-learn's ``GaussianMixture`` with exactly ``n_components``
   components, or with ``n_components="auto"`` the count of :data:`AUTO_COMPONENTS` (capped by the rows) of least
-  BIC (Schwarz 1978; ``GaussianMixture.bic``: ``-2 log L + p log n``, p the mixture's free parameters).
+  BIC (Schwarz 1978; ``GaussianMixture.bic``: ``-2 log L + p log n``, p the mixture's free parameters), scored on
+  at most :data:`AUTO_ROWS` rows (every k-th, for speed), the chosen count then fitted on all rows.
 - ``mixture="bayesian"``: the authors' ``BayesianGaussianMixture`` (``weight_concentration_prior=0.01``, 5
   components in the paper, :data:`PAPER`). Its Dirichlet prior prunes components, so ``n_components`` is only an
   upper bound there: on a closed loop it keeps few, and the curve cuts the loop's corners (issue 20).
@@ -53,6 +54,9 @@ MIXTURES = ("gaussian", "bayesian")
 
 #: The counts ``n_components="auto"`` chooses among (by BIC), those above the number of rows left out.
 AUTO_COMPONENTS = (2, 4, 8, 16, 32)
+
+#: ``n_components="auto"`` scores the counts on at most this many rows (every k-th), then fits the best on all rows.
+AUTO_ROWS = 1000
 
 #: The authors' mixture (ss_gmr.py, dtw_gmr.py): every reproduction of the paper uses it (conf/align/gmr_paper.yaml).
 PAPER = {"mixture": "bayesian", "n_components": 5, "weight_concentration_prior": 0.01, "keep_endpoints": False,
@@ -244,27 +248,26 @@ class GMR(Aligner):
         """The fitted mixture on ``rows`` (n_rows, 1 + d), and with ``n_components="auto"`` the BIC of each count."""
         settings = dict(covariance_type=self.covariance_type, init_params=self.init_params, max_iter=self.max_iter,
                         random_state=self.random_state)
-        if self.mixture == "bayesian":
-            candidates = [BayesianGaussianMixture(n_components=self.n_components,
-                                                  weight_concentration_prior=self.weight_concentration_prior,
-                                                  **settings)]
-        elif self.n_components == "auto":
-            candidates = [GaussianMixture(n_components=k, **settings) for k in AUTO_COMPONENTS if k <= len(rows)]
-        else:
-            if self.n_components > len(rows):
-                raise DemoError(f"n_components={self.n_components}: more than the {len(rows)} points (rows [phase, x]) "
-                                f"of set '{name}'; use at most {len(rows)}, or 'auto'")
-            candidates = [GaussianMixture(n_components=self.n_components, **settings)]
-        bic = {}
+        bic: dict[int, float] = {}
         # the mixture's linear algebra is on (1 + d)-sized matrices: BLAS threads only contend (10x slower under load)
         with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="blas"):
             warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
-            for mixture in candidates:
-                mixture.fit(rows)
-                if self.n_components == "auto":
-                    bic[mixture.n_components] = float(mixture.bic(rows))
-        best = min(bic, key=bic.get) if bic else candidates[0].n_components
-        return next(m for m in candidates if m.n_components == best), bic
+            if self.mixture == "bayesian":
+                mixture = BayesianGaussianMixture(n_components=self.n_components,
+                                                  weight_concentration_prior=self.weight_concentration_prior,
+                                                  **settings)
+            elif self.n_components == "auto":  # BIC on at most AUTO_ROWS rows (every k-th), the best count on all
+                scored = rows[:: -(-len(rows) // AUTO_ROWS)]
+                for k in (k for k in AUTO_COMPONENTS if k <= len(scored)):
+                    bic[k] = float(GaussianMixture(n_components=k, **settings).fit(scored).bic(scored))
+                mixture = GaussianMixture(n_components=min(bic, key=bic.get), **settings)
+            elif self.n_components > len(rows):
+                raise DemoError(f"n_components={self.n_components}: more than the {len(rows)} points (rows [phase, x]) "
+                                f"of set '{name}'; use at most {len(rows)}, or 'auto'")
+            else:
+                mixture = GaussianMixture(n_components=self.n_components, **settings)
+            mixture.fit(rows)
+        return mixture, bic
 
 
 def _full_covariances(mixture: GaussianMixture | BayesianGaussianMixture, n_features: int) -> np.ndarray:
