@@ -98,7 +98,7 @@ def test_autolab_round_trip(autolab_export):
     assert list(dataset.meta.tasks.index) == ["17"]
     assert "observation.arc_length" not in dataset.features  # raw data: arc length unknown
     assert dataset.features["observation.state"]["info"] == {"unit": "m"}  # load_autolab's meta["unit"]
-    assert dataset.features["action"]["info"] == {"unit": "m/s"}
+    assert dataset.features["action"]["info"] == {"unit": "m/s", "mode": "velocity"}
     episodes = episodes_of(dataset)
     for index, demo in enumerate(sets[0]):
         np.testing.assert_array_equal(episodes[index]["observation.state"], demo.x.astype(np.float32))
@@ -289,7 +289,10 @@ def test_names_and_robot_type_survive_import_export_and_merge(tmp_path):
     assert imported.meta["robot_type"] == "panda" and imported.meta["names"]["observation.state"] == joints
     assert lfd.sample_set(imported, 0.5).meta["robot_type"] == "panda"  # carried through a pipeline stage
     again = export_lerobot(imported, tmp_path / "again")
-    merged = merge_datasets([LeRobotDataset("test/panda", root=original), LeRobotDataset("lfd/again", root=again)],
+    # (its action, the commanded target, is not lfd's next state: renamed, so it merges with lfd's exports only;
+    # tests/test_trust_lerobot.py checks that the original refuses the merge)
+    twice = export_lerobot(load_lerobot(again)[0], tmp_path / "twice")
+    merged = merge_datasets([LeRobotDataset("lfd/again", root=again), LeRobotDataset("lfd/twice", root=twice)],
                             "test/merged", output_dir=tmp_path / "merged")
     assert merged.num_episodes == 4 and merged.meta.robot_type == "panda"
     assert merged.meta.features["observation.state"]["names"] == joints

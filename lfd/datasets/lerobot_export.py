@@ -14,6 +14,9 @@ set becomes its own episode with task ``"<name>/barycenter"``. Features:
   train on a state-only dataset. ``"arc_length"``: (s / S, ||x_N - x||), the normalized arc-length phase and the
   distance left to the episode's last position (the goal); ``"time"``: (t / T, ||x_N - x||), the same with time.
 
+What the action and the environment state hold (``action=``, ``environment_state=``) is stored as their
+``features[key]["info"]["mode"]``; a set read back carries it as ``meta["modes"]``, so that a re-export keeps the
+action by default, and the action's names are kept only where they still fit (a foreign action is renamed).
 Dimension names (``names=``, default x, y, z), ``robot_type`` and the positions' unit (the sets' ``meta["unit"]``, as
 ``features[key]["info"]["unit"]``, where lerobot keeps its own ``depth_unit``) go into ``meta/info.json``; a set read
 by :func:`lfd.datasets.load_lerobot` carries them in its ``meta``, so its re-export has the original's. After
@@ -202,7 +205,10 @@ def _features(sets: Sequence[DemoSet], episodes: Sequence[tuple[str, str, Demo]]
         state_names = (["x", "y", "z"][:size] if size <= 3 else [f"x{i}" for i in range(size)]) + list(
             QUATERNION_NAMES) * pose
     state_names = _check_names(_STATE, state_names, n_dims)
-    action_names = names.get(_ACTION) or (carried.get(_ACTION) if _STATE not in names else None)
+    # the action's names as read only where they still mean what is written: the same mode, stored by lfd (a foreign
+    # action, e.g. a commanded target, is replaced by lfd's and renamed, so that it never merges with the original)
+    same_action = (_shared(sets, "modes") or {}).get(_ACTION) == action
+    action_names = names.get(_ACTION) or (carried.get(_ACTION) if _STATE not in names and same_action else None)
     features = {
         _STATE: {"dtype": "float32", "shape": (n_dims,), "names": state_names},
         _ACTION: {"dtype": "float32", "shape": (n_dims,),
@@ -225,6 +231,10 @@ def _features(sets: Sequence[DemoSet], episodes: Sequence[tuple[str, str, Demo]]
         for key, value in units.items():
             if key in features:
                 features[key]["info"] = {"unit": value}
+    # what the action and the environment state hold, for a re-export (load_lerobot reads it back as meta["modes"])
+    features[_ACTION].setdefault("info", {})["mode"] = action
+    if environment_state is not None:
+        features[_ENVIRONMENT]["info"] = {"mode": environment_state}
     return features
 
 
@@ -426,7 +436,7 @@ def export_lerobot(
     target: str | os.PathLike,
     *,
     fps: float | None = None,
-    action: str = "position",
+    action: str | None = None,
     environment_state: str | None = None,
     barycenters: Mapping[str, Demo] | None = None,
     names: Mapping[str, Sequence[str]] | None = None,
@@ -445,19 +455,24 @@ def export_lerobot(
         The dataset folder to create (its parent is created if needed).
     fps : int, optional
         The rate, Hz; default: the demos' own (they must share one uniform integer rate).
-    action : {"position", "velocity"}
-        What the ``action`` feature holds: the next position, or the velocity (unit/s).
+    action : {"position", "velocity"}, optional
+        What the ``action`` feature holds: the next position, or the velocity (unit/s); stored as
+        ``features["action"]["info"]["mode"]``. Default: the sets' own (``meta["modes"]`` of a dataset that lfd
+        wrote and :func:`~lfd.datasets.load_lerobot` read), else ``"position"``.
     environment_state : {"arc_length", "time"}, optional
         Also write ``observation.environment_state`` (2,): the phase (s / S, or t / T, in [0, 1]) and the distance
         left to the episode's last position (the positions' unit). Needed by lerobot's ACT and Diffusion policies
         on a dataset without images. ``"arc_length"`` needs every episode's arc length (spatially sampled data).
+        Stored as ``features["observation.environment_state"]["info"]["mode"]``.
     barycenters : mapping of str to Demo, optional
         Per set name, a time-stamped barycenter (e.g. from :func:`barycenter_demo`), written after the set's demos
         with task ``"<name>/barycenter"``.
     names : mapping of str to list of str, optional
         Per feature key, the names of its dimensions, e.g. ``{"observation.state": ["x", "y", "z"]}``. Default:
         the sets' ``meta["names"]`` (a dataset read by :func:`~lfd.datasets.load_lerobot`), else x, y, z (x0, x1, ...
-        beyond 3 dimensions); the action's are ``"<action>.<state name>"``.
+        beyond 3 dimensions); the action's are ``"<action>.<state name>"``, and the names read are kept for the
+        action only when its stored mode is ``action`` (a foreign action, whose meaning lfd does not know, is
+        written as lfd's and renamed, so that lerobot's ``merge_datasets`` refuses to join it with the original).
     robot_type : str, optional
         Stored in ``meta/info.json``; default the sets' ``meta["robot_type"]``.
     overwrite : bool
@@ -474,6 +489,8 @@ def export_lerobot(
         The absolute path of the complete dataset.
     """
     sets = _as_sets(sets)
+    if action is None:
+        action = (_shared(sets, "modes") or {}).get(_ACTION) or "position"
     if action not in ACTIONS:
         raise ValueError(f"export_lerobot: action must be one of {ACTIONS}, got {action!r}")
     if environment_state is not None and environment_state not in ENVIRONMENT_STATES:

@@ -166,8 +166,9 @@ def load_lerobot(
         pose state (:func:`split_pose`; normalized, as float32 storage leaves norms ~1e-7 off 1). ``meta`` has
         ``source="lerobot"``, ``repo_id``, ``root``, ``fps``, ``state_key``, ``episode_index`` (per demo),
         ``robot_type``, ``names`` (``{"observation.state": ..., "action": ...}``, the dimension names the dataset
-        gives) and ``unit`` (the state's ``info["unit"]``, or None), which a re-export with
-        :func:`~lfd.datasets.export_lerobot` writes back.
+        gives), ``unit`` (the state's ``info["unit"]``, or None) and ``modes`` (``{"action": ...,
+        "observation.environment_state": ...}``: what lfd's export stored them to hold, None for a dataset that lfd
+        did not write), which a re-export with :func:`~lfd.datasets.export_lerobot` writes back.
     """
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -211,10 +212,16 @@ def load_lerobot(
         warnings.warn(f"{where}: {len(mixed)} episode(s) hold several tasks (episodes {mixed[:5]}"
                       f"{' ...' if len(mixed) > 5 else ''}); each goes to the task of its first frame", stacklevel=2)
 
+    def mode(key: str) -> str | None:  # what lfd's export stored the feature to hold; None for a foreign dataset
+        info = meta.features.get(key, {}).get("info")
+        return info.get("mode") if isinstance(info, dict) else None
+
     carried = {"robot_type": meta.robot_type,
                "names": {"observation.state": meta.features[state_key].get("names"),
                          "action": meta.features.get("action", {}).get("names")},
-               "unit": (meta.features[state_key].get("info") or {}).get("unit")}
+               "unit": (meta.features[state_key].get("info") or {}).get("unit"),
+               "modes": {"action": mode("action"),
+                         "observation.environment_state": mode("observation.environment_state")}}
     sets = []
     for group, members in groups.items():
         demos = []
