@@ -538,7 +538,12 @@ class PoseStream:
         self._window = np.zeros(2), np.zeros((2, n)), np.zeros((2, 4))
         self._scratch = (np.zeros(n), np.zeros((1, 4)), np.zeros((1, 1 + n + 4)), np.zeros((1, 5)), np.zeros((1, n)),
                          np.zeros((1, 4)))
+        self._single = np.zeros(1), np.zeros((1, n)), np.zeros((1, 4))
         self._grow(_FIRST_ROOM)
+        if "pose" not in _ENTRIES:
+            _ENTRIES["pose"] = _entry(_push_poses, (_VECTOR, _VECTOR, _MATRIX, _MATRIX, _VECTOR, _MATRIX, _MATRIX,
+                                                    _VECTOR, *[_MATRIX] * 5, _VECTOR, _MATRIX, _MATRIX, _VECTOR))
+        self._push = _ENTRIES["pose"]
         self.reset()
 
     def _grow(self, rows: int) -> None:
@@ -564,21 +569,28 @@ class PoseStream:
             A sample with NaN or infinite values, a time not after the last accepted one or a quaternion that is not
             unit, naming its index in the stream; nothing changes (a chunk is refused whole).
         """
-        single = np.ndim(t) == 0
-        t = np.ascontiguousarray(np.atleast_1d(t), dtype=np.float64)
-        n = t.shape[0]
-        x = np.zeros((n, 0)) if x is None else np.ascontiguousarray(x, dtype=np.float64).reshape(
-            (n, -1) if single else np.shape(x))
-        q = np.ascontiguousarray(q, dtype=np.float64).reshape((n, 4) if single else np.shape(q))
-        if t.ndim != 1 or x.shape != (n, self.n_dims) or q.shape != (n, 4):
-            raise DemoError(f"stream '{self.label}': times {t.shape}, positions {x.shape} and orientations {q.shape}, "
-                            f"expected (n,), (n, {self.n_dims}) and (n, 4)")
+        if np.ndim(t) == 0:  # one sample: into the stream's own (1, ...) arrays, no new ones
+            single_t, single_x, single_q = self._single
+            single_t[0] = t
+            if self.n_dims:
+                single_x[0] = x
+            single_q[0] = q
+            t, x, q = single_t, single_x, single_q
+        else:
+            t = np.ascontiguousarray(t, dtype=np.float64)
+            n = t.shape[0] if t.ndim == 1 else -1
+            x = np.zeros((n, 0)) if x is None else np.ascontiguousarray(x, dtype=np.float64)
+            q = np.ascontiguousarray(q, dtype=np.float64)
+            if t.ndim != 1 or x.shape != (n, self.n_dims) or q.shape != (n, 4):
+                raise DemoError(f"stream '{self.label}': times {t.shape}, positions {x.shape} and orientations "
+                                f"{q.shape} at sample {int(self._state[_SEEN])}, expected (n,), (n, {self.n_dims}) "
+                                "and (n, 4)")
         norms = np.sqrt(np.einsum("ij,ij->i", q, q))  # as check_orientations makes the batch's input unit
         if np.all(np.abs(norms - 1.0) <= UNIT_TOLERANCE):
             q = q / norms[:, None]
         count = _NEED_ROOM
         while count == _NEED_ROOM:
-            count = _push_poses(self._state, t, x, q, *self._window, *self._scratch, *self._out)
+            count = self._push(self._state, t, x, q, *self._window, *self._scratch, *self._out)
             if count == _NEED_ROOM:
                 self._grow(int(self._state[_ROOM]))
         if count < 0:
