@@ -33,8 +33,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from hydra.experimental.callback import Callback
-
 __all__ = [
     "EXIT_FAILED",
     "EXIT_INTERNAL",
@@ -271,13 +269,27 @@ def _check_jobs(config, folder: Path, resume: bool) -> None:
                         "the config it was started with; nothing was changed")
 
 
-class RunGuard(Callback):
+class RunGuard:
     """Check the output folder before Hydra writes anything; note what the main process needs on an interrupt.
 
     A folder that holds a run is refused (``resume=true`` finishes it instead); a folder left by a start that failed
     before any work is not. A single run is refused in (or inside) a sweep folder, a sweep in a single run's folder.
-    Hydra turns exceptions raised in callbacks into warnings, so this one exits (``SystemExit``, code 2).
+    Hydra turns exceptions raised in callbacks into warnings, so this one exits (``SystemExit``, code 2). A Hydra
+    callback by its methods (not a subclass of ``hydra.experimental.callback.Callback``: ``lfd.cli`` imports no
+    Hydra before ``main`` has installed its signal handlers).
     """
+
+    def on_run_end(self, config, **kwargs) -> None:
+        pass
+
+    def on_multirun_end(self, config, **kwargs) -> None:
+        pass
+
+    def on_job_start(self, config, **kwargs) -> None:
+        pass
+
+    def on_job_end(self, config, **kwargs) -> None:
+        pass
 
     def on_run_start(self, config, **kwargs) -> None:
         _STDERR.release()
