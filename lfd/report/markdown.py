@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lfd.report import claims, figures, pose
+from lfd.report import claims, figures, generic, pose
 from lfd.report.runs import status_section
 from lfd.report.tables import (
     METHOD_NAMES,
@@ -62,13 +62,18 @@ class _Figures:
     def __init__(self, out: Path) -> None:
         self.folder = out / "figures"
         self.folder.mkdir(parents=True, exist_ok=True)
+        self.saved: set[str] = set()
 
     def save(self, figure, name: str, caption: str) -> str:
         import matplotlib.pyplot as plt
 
-        name = re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
-        dpi = 80 if figure.get_figwidth() <= 8 else 50  # the many-panel overlays stay small files
-        figure.savefig(self.folder / f"{name}.png", dpi=dpi)
+        name = base = re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
+        copy = 1
+        while name in self.saved:  # two figures of one name in a report: neither overwrites the other
+            copy += 1
+            name = f"{base}_{copy}"
+        self.saved.add(name)
+        figure.savefig(self.folder / f"{name}.png", dpi=150)
         plt.close(figure)
         return f"![{caption}](figures/{name}.png)\n\n*{caption}*\n"
 
@@ -287,12 +292,12 @@ def _t2_overlays(root: Path, part, saver: _Figures) -> str:
     ok = part[part["error"] == ""]
     for domain, name in (("time", "time"), ("arc_length", "arc length")):
         shapes: dict[str, dict] = {}
-        for method in T2_METHODS:
+        for method in _methods(ok, T2_METHODS):  # every method that ran: one legend entry each
             rows = ok[(ok["method"] == method) & (ok["domain"] == domain)]
             for group, arrays in _group_arrays(root, rows).items():
                 entry = shapes.setdefault(group, {"raw_x": arrays["raw_x"], "raw_offsets": arrays["raw_offsets"],
                                                   "barycenters": {}})
-                entry["barycenters"][METHOD_NAMES[method]] = arrays["barycenter"]
+                entry["barycenters"][_name(method)] = arrays["barycenter"]
         if shapes:
             figure = figures.barycenter_overlays(shapes, title=f"t2: barycenters, {name}")
             text.append(saver.save(figure, f"t2_{domain}_barycenters",
@@ -431,9 +436,14 @@ def _f7b(part, saver, root) -> str:
 
 
 def _generic(part, saver, root, name: str) -> str:
+    """One row per distinct configuration (labels told apart by what differs), its legend, the non-converged groups,
+    one figure per configuration."""
     metrics = [metric for metric in SYNCHRONY + ["hausdorff", "dtw"] + GEOMETRY + ["truth_hausdorff", "truth_dtw"]
                if metric in part]
-    return "\n".join([summary(part, ["label"], metrics), "", _overlays(root, part, saver, name)])
+    part = generic.distinct_labels(part, root)
+    names = {metric: generic.METRIC_LEGEND[metric][0] for metric in metrics if metric in generic.METRIC_LEGEND}
+    return "\n".join([generic.legend(metrics), summary(part, ["label"], metrics, names=names), "",
+                      generic.not_converged(part), _overlays(root, part, saver, name)])
 
 
 SECTIONS = {
@@ -493,11 +503,12 @@ def _fidelity(values, t2_groups: set | None = None) -> str:
         off += [f"{_name(row['method'])} {METRIC_NAMES[row['metric']]} {'t' if row['domain'] == 'time' else 's'}: "
                 f"n/a ({row['shapes']} of {row['expected_shapes']} shapes)" for row in short]
         if off:
-            lines.append("Not within tolerance: " + "; ".join(off) + ".")
-        ratios = [row["ratio"] for row in rows if row["metric"] == "l2" and np.isfinite(row["ratio"])
-                  and row["shapes"] == row["expected_shapes"]]
+            lines.append("Not within tolerance, or n/a: " + "; ".join(off) + ".")
+        complete_l2 = [row for row in rows if row["metric"] == "l2" and np.isfinite(row["ratio"])
+                       and row["shapes"] == row["expected_shapes"]]
+        ratios = [row["ratio"] for row in complete_l2]
         if ratios:
-            cv = l2_spread([row for row in rows if row["shapes"] == row["expected_shapes"]], T2_METHODS)
+            cv = l2_spread(complete_l2, sorted({row["method"] for row in complete_l2}))
             lines.append(
                 "l2: its scale is unresolved (the paper does not say how l2 was normalized; mean over the paper's "
                 f"as a ratio: {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} cells). Its spread is "
@@ -579,6 +590,13 @@ def _deviations(table, values) -> str:
             + (", coarser than the fixed 5 mm, so d_H cannot come out lower as in the paper"
                if optimal and min(optimal) >= 0.005 else "") + " (verdict in the F7b section)."
             if optimal else "**F7b**: no optimal-delta rows.")
+    f1b = table[(table["experiment"] == "f1b") & (table["error"] == "")] if "experiment" in table else table.iloc[0:0]
+    if len(f1b) and "dataset.noise" in f1b:
+        items.append(
+            f"**F1b** on synthetic demonstrations (the paper's Fig. 1b data are not given): one known path replayed "
+            f"with random timing laws and {_setting(f1b, 'dataset.noise')} (data unit) of sensor noise per sample, so "
+            f"that they differ in space as well as in time; {f1b['group'].nunique()} seeds, D = "
+            f"{_setting(f1b, 'n_demos')}.")
     f6b = _experiment(values, "f6b")
     if len(f6b):
         items.append(
