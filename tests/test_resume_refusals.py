@@ -123,9 +123,9 @@ def _copy(reference: Path, folder: Path) -> Path:
     return folder
 
 
-def _edit_rho(file: Path) -> None:
+def _edit_row(file: Path) -> None:
     record = json.loads(file.read_text())
-    record["row"]["rho"] = 0.123
+    record["row"]["points_mean"] = 0.123  # a value of the row (the issue edited rho)
     file.write_text(json.dumps(record, indent=1) + "\n")
 
 
@@ -134,13 +134,13 @@ def test_a_changed_or_deleted_group_file_is_named_by_the_report_and_run_again_by
                                                                                            lasa_groups, damage):
     folder = _copy(reference, tmp_path / "run")
     file = folder / "groups" / ("CShape.json" if damage == "edited" else "CShape.npz")
-    _edit_rho(file) if damage == "edited" else file.unlink()
+    _edit_row(file) if damage == "edited" else file.unlink()
     problems = read_runs(folder).attrs["completeness"].problems
     assert len(problems) == 1 and problems[0].startswith(f"groups/{file.name}: "), problems
     results = _run(lasa_groups, folder, resume=True)
     assert [result.demos is None for result in results] == [True, False, True]  # only CShape ran again
     assert (folder / "metrics.csv").read_bytes() == (reference / "metrics.csv").read_bytes()
-    assert json.loads((folder / "groups" / "CShape.json").read_text())["row"]["rho"] != 0.123
+    assert json.loads((folder / "groups" / "CShape.json").read_text())["row"]["points_mean"] != 0.123
     assert read_runs(folder).attrs["completeness"].problems == ()
 
 
@@ -174,7 +174,7 @@ def test_lfd_report_exits_1_and_names_the_file_when_its_report_is_partial(tmp_pa
     elif damage == "npz deleted":
         (folder / "groups" / "Angle.npz").unlink()
     else:
-        _edit_rho(folder / "groups" / "Angle.json")
+        _edit_row(folder / "groups" / "Angle.json")
     with pytest.raises(SystemExit) as exited:
         report_main([str(folder), "--out", str(tmp_path / "report")])
     err = capsys.readouterr().err
