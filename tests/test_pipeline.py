@@ -98,16 +98,15 @@ def _lfd(*arguments, cwd, env=None):
 
 def test_unknown_stage_name_lists_the_choices(tmp_path):
     done = _lfd("align=eucledian", cwd=tmp_path)
-    assert done.returncode != 0
-    assert "Could not find 'align/eucledian'" in done.stderr
-    assert "Available options in 'align'" in done.stderr and "euclidean" in done.stderr
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "align=eucledian: no such align in conf/align/; did you mean 'align=euclidean'?" in done.stderr
+    assert "(options: dba, " in done.stderr and "euclidean" in done.stderr
 
 
 def test_misspelt_key_names_the_keys_there_are(tmp_path):
     done = _lfd("align.n_component=3", cwd=tmp_path)
-    assert done.returncode != 0
-    assert "Key 'n_component' is not in struct" in done.stderr
-    assert "Did you mean 'align.n_components'" in done.stderr
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
+    assert "'align' has no key 'n_component'; did you mean 'align.n_components'?" in done.stderr
 
 
 def test_cli_missing_autolab_root_says_where_to_get_it(tmp_path):
