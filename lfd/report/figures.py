@@ -80,11 +80,14 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
         axis.set_aspect("equal", adjustable="datalim")
         axis.set_xticks([])  # shapes, not values; tick labels of 30 panels cost seconds of text layout
         axis.set_yticks([])
-    if names and "barycenters" in groups[names[0]]:
-        axes.ravel()[0].legend(fontsize=5, loc="best")
     if title:
         figure.suptitle(title)
-    figure.tight_layout()
+    if names and "barycenters" in groups[names[0]]:  # one entry per method, below the panels, readable at any size
+        handles, labels = axes.ravel()[0].get_legend_handles_labels()
+        figure.tight_layout(rect=(0, 0.9 / (2.4 * rows + 0.9), 1, 1))
+        figure.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=9, frameon=False)
+    else:
+        figure.tight_layout()
     return figure
 
 
@@ -104,7 +107,8 @@ def boxes_time_vs_arc_length(table, metrics: Sequence[str], methods: Sequence[st
     """
     plt = _pyplot()
     names = dict(names or {})
-    figure, axes = plt.subplots(1, len(metrics), figsize=(3.6 * len(metrics), 3.2), squeeze=False)
+    figure, axes = plt.subplots(1, len(metrics), figsize=(max(3.6, 0.6 * len(methods) + 1.2) * len(metrics), 3.8),
+                                squeeze=False)
     for axis, metric in zip(axes[0], metrics, strict=True):
         positions, data, colors = [], [], []
         for index, method in enumerate(methods):
@@ -120,7 +124,8 @@ def boxes_time_vs_arc_length(table, metrics: Sequence[str], methods: Sequence[st
             for patch, color in zip(boxes["boxes"], colors, strict=True):
                 patch.set_facecolor(color)
                 patch.set_alpha(0.6)
-        axis.set_xticks(range(len(methods)), [names.get(method, method) for method in methods], fontsize=7)
+        axis.set_xticks(range(len(methods)), [names.get(method, method) for method in methods], fontsize=7,
+                        rotation=90)  # long names never overlap
         axis.set_title(names.get(metric, metric))
     axes[0][0].plot([], [], color=TIME_COLOR, linewidth=6, alpha=0.6, label="time")
     axes[0][0].plot([], [], color=ARC_COLOR, linewidth=6, alpha=0.6, label="arc length")
@@ -149,7 +154,8 @@ def boxes_by_label(table, metrics: Sequence[str], labels: Sequence[str], names: 
         axis.boxplot(data, widths=0.5, showfliers=False)
         for index, values in enumerate(data, start=1):  # the values themselves, few as they are here
             axis.plot(np.full(len(values), index), values, ".", color="tab:red", markersize=4)
-        axis.set_xticks(range(1, len(labels) + 1), labels, fontsize=7)
+        axis.set_xticks(range(1, len(labels) + 1), labels, fontsize=7, rotation=30, ha="right",
+                        rotation_mode="anchor")
         axis.set_title(names.get(metric, metric))
     figure.tight_layout()
     return figure

@@ -61,8 +61,10 @@ METRIC_NAMES = {
     "dtw_truth": "d_DTW to truth",
     "dtw_squared_truth": "d_DTW² to truth",
 }
-METHOD_NAMES = {"gmr": "GMR", "euclidean": "EUC", "dba": "DBA", "softdtw": "sDTW", "dtwgi": "DTWGI", "dtan": "DTAN",
-                "dtan_variance": "DTAN (own objective)"}
+#: Display names of the methods, as the pipelines' labels spell them (``SS/EUCLIDEAN``, ``TIME/SOFTDTW``), so that
+#: the tables, the figures and metrics.csv agree (the paper writes EUC and sDTW).
+METHOD_NAMES = {"gmr": "GMR", "euclidean": "EUCLIDEAN", "dba": "DBA", "softdtw": "SOFTDTW", "dtwgi": "DTWGI",
+                "dtan": "DTAN", "dtan_variance": "DTAN_VARIANCE"}
 
 #: LASA shapes that hold several motions each: not comparable point to point, left out of the paper's Table II.
 MULTI_PATTERN_SHAPES = ("Multi_Models_1", "Multi_Models_2", "Multi_Models_3", "Multi_Models_4")
@@ -310,13 +312,21 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> s
     return "\n".join(lines)
 
 
-def summary(table, by: Sequence[str], metrics: Sequence[str], digits: int = 3) -> str:
-    """Mean +- std of each metric over the groups, one line per combination of the ``by`` columns."""
+def summary(table, by: Sequence[str], metrics: Sequence[str], digits: int = 3, names: dict | None = None) -> str:
+    """Mean +- std of each metric over the groups, one line per combination of the ``by`` columns.
+
+    ``names`` gives the metrics' column headers (default :data:`METRIC_NAMES`); two metrics that would share a header
+    (``hausdorff`` and ``hausdorff_recordings`` are both d_H there) get their column names beside it.
+    """
     metrics = [metric for metric in metrics if metric in table]
+    names = {**METRIC_NAMES, **(names or {})}
+    headers = [names.get(metric, metric) for metric in metrics]
+    headers = [f"{header} ({metric})" if headers.count(header) > 1 else header
+               for header, metric in zip(headers, metrics, strict=True)]
     rows = []
     ok = table[table["error"] == ""]
     for key, part in ok.groupby(list(by), sort=False, dropna=False):
         key = key if isinstance(key, tuple) else (key,)
         key = [int(value) if isinstance(value, float) and value.is_integer() else value for value in key]
         rows.append([*key, len(part), *[mean_std(part[metric], digits) for metric in metrics]])
-    return markdown_table([*by, "groups", *[METRIC_NAMES.get(metric, metric) for metric in metrics]], rows)
+    return markdown_table([*by, "groups", *headers], rows)
