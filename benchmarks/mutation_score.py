@@ -5,12 +5,16 @@ the project; the tests that should catch it run against the copy (PYTHONPATH, th
 the mutant is *killed* when they fail. A scripted set rather than mutmut / cosmic-ray: those rewrite modules at
 import or by AST, which numba's compiled kernels (``cache=True``, keyed on the source file) and the 8 s tslearn
 compilation make slow and unreliable; here every mutant gets its own numba cache folder. Not run in CI (slow: about
-1 minute per mutant, 43 minutes for the 36 on the shared 2-core machine at a load of ~8).
+1 minute per mutant on a loaded 2-core machine, less on a quiet one).
 
-    python benchmarks/mutation_score.py            # all mutants
-    python benchmarks/mutation_score.py -k gmr     # mutants whose id contains "gmr"
+    python benchmarks/mutation_score.py                          # all mutants
+    python benchmarks/mutation_score.py -k gmr                   # mutants whose id contains "gmr"
+    python benchmarks/mutation_score.py --only atomic-write-in-place,f7b-dtw-lower-counts   # just these ids
+    python benchmarks/mutation_score.py --list                   # the ids, and which are stale
 
-Prints one line per mutant, then the score and the survivors with the reason each is harmless.
+A mutant whose text no longer occurs exactly once in its file (the code moved on) is reported *stale*, left out of
+the score and listed at the end: update its text. Prints one line per mutant, then the score, the stale mutants and
+the survivors with the reason each is harmless.
 """
 
 from __future__ import annotations
@@ -184,6 +188,103 @@ MUTANTS = [
 ]
 
 
+# --- held-out kinds (issues 25 and 27): each killed by its tests/test_heldout_<area>.py; written against regions
+# the other edits of that round did not rewrite, so that their text keeps matching
+H = "tests/test_heldout_"
+H_RUNNER, H_REPORT, H_SAMPLING = f"{H}runner.py::", f"{H}report.py::", f"{H}sampling.py::"
+H_METRICS, H_MATH, H_ROSBAG, H_EXPORT = f"{H}metrics.py::", f"{H}math.py::", f"{H}rosbag.py::", f"{H}export.py::"
+RUNS_PY, CLAIMS_PY, TABLES_PY = "lfd/report/runs.py", "lfd/report/claims.py", "lfd/report/tables.py"
+ROSBAG_PY, ORIENTATION_PY, RETIME_PY = "lfd/datasets/rosbag.py", "lfd/metrics/orientation.py", "lfd/retime.py"
+
+HELD_OUT = [
+    # issue 25: atomic writes, resume's "done", completeness, a claim's direction, the environment state, pose end
+    Mutant("atomic-write-in-place", RUNNER_PY, '    temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")',
+           "    temporary = path",
+           (f"{H_RUNNER}test_a_write_that_raises_after_it_started_leaves_the_old_file",
+            f"{H_RUNNER}test_a_writer_killed_at_random_moments_leaves_one_payload_whole")),
+    Mutant("resume-done-on-row-file-alone", RUNNER_PY,
+           "            if not all(path.is_file() for path in paths.values()):",
+           '            if not paths[f"groups/{file}.json"].is_file():',
+           (f"{H_RUNNER}test_a_deleted_group_file_makes_resume_run_that_group_again",)),
+    Mutant("run-json-failed-not-recorded", RUNNER_PY,
+           '            failed=[row["group"] for row in rows if row.get("error")],', "            failed=[],",
+           (f"{H_RUNNER}test_an_interrupted_run_records_running_with_the_groups_done_and_a_failed_one",)),
+    Mutant("report-refused-counted-complete", RUNS_PY,
+           'return not self.problems and all(run.state in ("complete", "unrecorded") for run in self.runs)',
+           'return not self.problems and all(run.state in ("complete", "unrecorded", "refused") for run in self.runs)',
+           (f"{H_REPORT}test_a_refused_job_beside_complete_ones_is_not_reported_complete",
+            f"{H_REPORT}test_every_state_of_run_json_reads_as_its_report_state")),
+    Mutant("report-refused-read-as-complete", RUNS_PY, 'kind = {"complete": "complete", "refused": "refused"}',
+           'kind = {"complete": "complete", "refused": "complete"}',
+           (f"{H_REPORT}test_a_refused_job_beside_complete_ones_is_not_reported_complete",)),
+    Mutant("f7b-dtw-lower-counts", CLAIMS_PY, "holds = after < before if lower else after > before",
+           "holds = after < before if lower else after != before",
+           (f"{H_REPORT}test_f7b_d_dtw_direction_on_both_sides",)),
+    Mutant("t2-sncsd-lower-is-better", TABLES_PY, 'T2_BETTER = {"rho": 1, "entropy": -1, "sncsd": 1, "l2": -1}',
+           'T2_BETTER = {"rho": 1, "entropy": -1, "sncsd": -1, "l2": -1}',
+           (f"{H_REPORT}test_t2_cell_on_both_sides_of_each_metric",)),
+    Mutant("environment-state-time-uses-arc-length", EXPORT_PY,
+           'progress = demo.s if environment_state == "arc_length" else demo.t',
+           "progress = demo.s if demo.s is not None else demo.t",
+           (f"{H_EXPORT}test_environment_state_holds_the_phase_of_its_mode_and_the_distance_to_the_goal",)),
+    Mutant("pose-end-keeps-the-recorded-sign", POSE_PY,
+           "end_q = q[-1] * (1.0 if q[-1] @ out_q[-1] >= 0.0 else -1.0)", "end_q = q[-1]",
+           (f"{H_SAMPLING}test_pose_end_point_keeps_the_hemisphere_of_the_outputs",)),
+    # issue 27: options no test turned on, bad time on a deleted sample, quaternion conventions, mathematics
+    Mutant("ss-batch-drops-the-end-point", SPATIAL, "        elif count < 2 or include_end:",
+           "        elif count < 2:",
+           (f"{H_SAMPLING}test_include_end_appends_the_last_sample_in_the_single_the_batch_and_the_set_paths",)),
+    Mutant("pose-batch-ignores-include-end", POSE_PY,
+           "results.append(_finish(t, x, q, out, count, delta, tolerance, lam, include_end, labels[i], has_positions))",
+           "results.append(_finish(t, x, q, out, count, delta, tolerance, lam, False, labels[i], has_positions))",
+           (f"{H_SAMPLING}test_pose_end_point_keeps_the_hemisphere_of_the_outputs",
+            f"{H_SAMPLING}test_pose_end_point_with_positions_in_the_set_path")),
+    Mutant("metrics-1d-read-as-one-point", GEOMETRY, "        values = values[:, None]",
+           "        values = values[None, :]",
+           (f"{H_METRICS}test_hausdorff_of_1d_series_is_that_of_their_n_by_1_forms",
+            f"{H_METRICS}test_dtw_score_of_1d_series_is_that_of_their_n_by_1_forms")),
+    Mutant("rosbag-one-unstamped-bag-switches-all", ROSBAG_PY,
+           '        clock, header = samples.clock, samples.source == "header"',
+           '        clock, header = samples.clock if len(sources_used) == 1 else samples.received, '
+           'samples.source == "header"',
+           (f"{H_ROSBAG}test_a_folder_where_only_some_bags_are_stamped_keeps_each_bags_own_clock",)),
+    Mutant("rosbag-warning-names-the-first-bag", ROSBAG_PY,
+           "samples = _choose_clock(_read_poses(reader, topic, kind), stamps, f\"rosbag {bag}, topic '{topic}'\")",
+           "samples = _choose_clock(_read_poses(reader, topic, kind), stamps, f\"rosbag {bags[0]}, topic '{topic}'\")",
+           (f"{H_ROSBAG}test_a_folder_where_only_some_bags_are_stamped_keeps_each_bags_own_clock",)),
+    Mutant("ss-3d-deleted-sample-time-unchecked", SPATIAL,
+           "            if not ((a * a + b * b + c * c < lower_sq) & (t[j + 1] >= t[j])):",
+           "            if not (a * a + b * b + c * c < lower_sq):",
+           (f"{H_SAMPLING}test_a_decreasing_time_on_a_deleted_sample_is_refused_naming_it",)),
+    Mutant("pose-first-sign-in-xyzw-order", POSE_PY, "    for m in (3, 0, 1, 2):", "    for m in (0, 1, 2, 3):",
+           (f"{H_SAMPLING}test_first_output_has_its_first_nonzero_of_w_x_y_z_positive",)),
+    Mutant("worst-angle-signed-dot", ORIENTATION_PY,
+           'nearest = np.abs(np.einsum("ij,kj->ik", q[[int(np.argmax(to_truth))]], truth_q))',
+           'nearest = np.einsum("ij,kj->ik", q[[int(np.argmax(to_truth))]], truth_q)',
+           (f"{H_METRICS}test_worst_angle_location_with_the_truth_on_the_other_sign",)),
+    Mutant("gmr-covariance-within-components-only", GMR_PY,
+           'return mean, second - np.einsum("ni,nj->nij", mean, mean)',
+           'return mean, np.einsum("nk,kij->nij", h, c)',
+           (f"{H_MATH}test_regress_covariance_is_the_law_of_total_covariance_over_three_components",
+            f"{H_MATH}test_gmr_fit_reports_the_covariance_of_its_own_mixture")),
+    Mutant("dtan-prior-in-a-then-b-order", CPAB_PY, "covariance = basis.T @ np.kron(cells, np.eye(2)) @ basis",
+           "covariance = basis.T @ np.kron(np.eye(2), cells) @ basis",
+           (f"{H_MATH}test_dtan_prior_is_its_written_formula_in_the_a_b_order",)),
+    Mutant("dtwgi-procrustes-flips-the-first-axis", DTWGI_PY, "        u[:, -1] = -u[:, -1]",
+           "        u[:, 0] = -u[:, 0]",
+           (f"{H_MATH}test_procrustes_on_mirrored_2d_data_without_reflections_is_the_best_rotation",
+            f"{H_MATH}test_procrustes_on_mirrored_3d_data_without_reflections_is_kabsch")),
+    Mutant("retime-demonstrated-speed-unstretched", RETIME_PY, "s_dot = law.derivative()(inside) / stretch",
+           "s_dot = law.derivative()(inside)",
+           (f"{H_MATH}test_demonstrated_law_at_a_low_rate_has_s_dot_the_derivative_of_s",)),
+    Mutant("rosbag-pause-split-starts-one-late", ROSBAG_PY, "            start_sample, start_step = go, pause[1]",
+           "            start_sample, start_step = go + 1, pause[1]",
+           (f"{H_ROSBAG}test_the_stretch_after_a_pause_starts_at_the_last_sample_within_pause_distance_of_the_rest",)),
+]
+MUTANTS += HELD_OUT
+assert len({mutant.id for mutant in MUTANTS}) == len(MUTANTS), "two mutants share an id"
+
+
 def _copy_project(target: Path) -> None:
     ignore = shutil.ignore_patterns("__pycache__", "*.pyc", ".pytest_cache", ".hypothesis")
     for name in ("lfd", "tests", "conf"):
@@ -205,22 +306,45 @@ def _pytest(copy: Path, tests: tuple[str, ...], cache: Path, timeout: float) -> 
     return done.returncode == 0, lines[-1] if lines else done.stderr.strip()[-200:]
 
 
+def _stale(copy: Path, mutant: Mutant) -> str:
+    """Why ``mutant`` no longer applies to the copy (its text must occur exactly once), or ``""``."""
+    file = copy / mutant.file
+    if not file.is_file():
+        return f"{mutant.file} does not exist"
+    count = file.read_text().count(mutant.old)
+    return "" if count == 1 else f"its text occurs {count} times in {mutant.file}"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("-k", default="", help="only mutants whose id contains this")
+    parser.add_argument("--only", default="", help="comma-separated mutant ids: only these")
+    parser.add_argument("--list", action="store_true", help="print the mutant ids (stale ones marked) and exit")
     parser.add_argument("--timeout", type=float, default=300.0, help="seconds per mutant (a timeout counts as killed)")
     parser.add_argument("--no-baseline", action="store_true", help="skip the check that the tests pass unmutated")
     args = parser.parse_args(argv)
     mutants = [mutant for mutant in MUTANTS if args.k in mutant.id]
+    if args.only:
+        wanted = [name.strip() for name in args.only.split(",") if name.strip()]
+        unknown = sorted(set(wanted) - {mutant.id for mutant in MUTANTS})
+        if unknown:
+            raise SystemExit(f"unknown mutant id(s): {', '.join(unknown)} (see --list)")
+        mutants = [mutant for mutant in mutants if mutant.id in wanted]
+    if args.list:
+        for mutant in mutants:
+            why = _stale(ROOT, mutant)
+            print(f"{mutant.id:42s} {mutant.file}" + (f"  STALE: {why}" if why else ""))
+        return 0
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="lfd-mutants-") as folder:
         copy = Path(folder) / "project"
         _copy_project(copy)
-        for mutant in mutants:  # a stale mutant (the code moved on) is an error, not a kill
-            count = (copy / mutant.file).read_text().count(mutant.old)
-            if count != 1:
-                raise SystemExit(f"mutant {mutant.id}: its text occurs {count} times in {mutant.file}; update it")
-        if not args.no_baseline:
+        stale = {mutant.id: why for mutant in mutants if (why := _stale(copy, mutant))}
+        for mutant in mutants:  # a stale mutant (the code moved on) is neither killed nor survived: it is reported
+            if mutant.id in stale:
+                print(f"{'stale':8s} {mutant.id:38s} {stale[mutant.id]}; update it", flush=True)
+        mutants = [mutant for mutant in mutants if mutant.id not in stale]
+        if mutants and not args.no_baseline:
             tests = tuple(dict.fromkeys(test for mutant in mutants for test in mutant.tests))
             passed, last = _pytest(copy, tests, Path(folder) / "cache-baseline", 3 * args.timeout)
             print(f"baseline (unmutated copy): {'pass' if passed else 'FAIL'}: {last}", flush=True)
@@ -241,8 +365,11 @@ def main(argv: list[str] | None = None) -> int:
             if passed:
                 survivors.append(mutant)
     killed = len(mutants) - len(survivors)
-    print(f"\nmutation score: {killed}/{len(mutants)} killed = {100 * killed / len(mutants):.1f} % "
-          f"({(time.perf_counter() - start) / 60:.1f} min)")
+    score = f"{100 * killed / len(mutants):.1f} %" if mutants else "n/a"
+    print(f"\nmutation score: {killed}/{len(mutants)} killed = {score} "
+          f"({(time.perf_counter() - start) / 60:.1f} min)" + (f"; {len(stale)} stale, not scored" if stale else ""))
+    for name, why in stale.items():
+        print(f"  stale {name}: {why}")
     for mutant in survivors:
         print(f"  survivor {mutant.id} ({mutant.file}): {mutant.harmless or 'NOT EXPLAINED: a missing test'}")
     return 0
