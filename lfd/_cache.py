@@ -174,6 +174,14 @@ def install_numba_cache() -> None:
             if self._lfd:
                 self._cache_file = IndexFile(self._cache_path, self._impl.filename_base, sources_stamp())
 
+        def load_overload(self, sig, target_context):
+            if not self._lfd:
+                return super().load_overload(sig, target_context)
+            try:
+                return super().load_overload(sig, target_context)
+            except OSError:  # a cache path that cannot be read (not a folder, no permission): compile instead
+                return None
+
         def save_overload(self, sig, data):
             if not self._lfd:
                 return super().save_overload(sig, data)

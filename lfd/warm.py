@@ -46,7 +46,7 @@ def _pose():
 
 
 def sampling() -> None:
-    """Demo validation, spatial sampling (one recording, a batch, the optimal step), pose SS, the streams."""
+    """Demo validation, spatial sampling (one recording, a batch, the optimal step), pose SS."""
     import lfd
     from lfd.demos import Demo
 
@@ -68,12 +68,21 @@ def sampling() -> None:
     lfd.pose_spatial_sampling(demo.t, None, demo.q, 0.05)
     lfd.pose_spatial_sampling_batch([d.t for d in poses], [d.x for d in poses], [d.q for d in poses], 0.01, lam=0.1)
     lfd.sample_set(poses, 0.01, lam=0.1)
-    from lfd.online import PoseStream, SpatialStream
 
+
+def online() -> None:
+    """The streams (positions in 2-D and 3-D, poses) and the phase estimator along a skill."""
+    from lfd.online import PhaseEstimator, PoseStream, SpatialStream
+
+    demo = _pose()[0]
     for n_dims in (2, 3):
+        positions = np.ascontiguousarray(demo.x[:, :n_dims])
         stream = SpatialStream(n_dims, 0.01)
-        stream.push(demo.t, np.ascontiguousarray(demo.x[:, :n_dims]))
+        stream.push(demo.t, positions)
         stream.finish()
+        phase = PhaseEstimator(positions[::10])
+        for position in positions[:3]:
+            phase.update(position)
     stream = PoseStream(3, 0.01, lam=0.1)
     stream.push(demo.t, demo.x, demo.q)
     stream.finish()
@@ -98,19 +107,27 @@ def metrics() -> None:
 
 
 def aligners() -> None:
-    """Every aligner that runs a kernel, on spatially sampled LASA Angle (2-D) and AutoLab 17 (3-D)."""
+    """Every aligner that runs a kernel, and the metrics stage on its result as a run computes them (against the
+    demos, the recordings and their spatial samples, the true path where known): on LASA Angle (2-D), AutoLab 17
+    (3-D), synthetic data with its true path, and poses."""
     import lfd
     from lfd.align import DBA, DTWGI, GMR, Euclidean, SoftDTW
+    from lfd.datasets import make_comanipulation
+    from lfd.pipeline import AlignmentMetrics, OrientationMetrics
 
-    for demos, delta in ((_lasa(), 0.02), (_autolab(), 0.01)):
+    synthetic = make_comanipulation(n_demos=3, n_samples=300, seed=0)
+    for demos, delta in ((_lasa(), 0.02), (_autolab(), 0.01), (synthetic, 0.01)):
         sampled = lfd.sample_set(demos, delta)
+        measure = AlignmentMetrics(references=("recordings", "ss"), ss_delta=delta)
         for aligner in (Euclidean(), DBA(max_iter=2), SoftDTW(max_iter=2), DTWGI(max_iter=2, max_rounds=2),
-                        GMR(phase="dtw", n_components=3)):
-            aligner.fit(sampled)
+                        GMR(phase="dtw", n_components=3), GMR(n_components=3)):
+            measure(aligner.fit(sampled), sampled)
+    poses = lfd.sample_set(_pose(), 0.01, lam=0.1)
+    OrientationMetrics(lam=0.1)(GMR(n_components=3).fit(poses), poses)
 
 
 #: The warm-ups that :func:`warm` runs, in order.
-WARM_UPS: list[Callable[[], None]] = [sampling, metrics, aligners]
+WARM_UPS: list[Callable[[], None]] = [sampling, online, metrics, aligners]
 
 
 def _kernel_modules() -> list[str]:

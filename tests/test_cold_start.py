@@ -1,0 +1,262 @@
+"""Start-up costs: imports on demand, numba's on-disk cache of lfd's kernels, the warm-up.
+
+Every process here is a real ``python`` child with its own ``NUMBA_CACHE_DIR``; the read-only and the full cache
+folders are real tmpfs mounts in a private mount namespace (``unshare``), since root writes through ``chmod``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import pickle
+import re
+import shutil
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import pytest
+
+import lfd
+
+ROOT = Path(__file__).resolve().parent.parent
+#: What ``import lfd`` must not load (issue 19): each loads with the first function that needs it.
+HEAVY = ["sklearn", "torch", "tslearn", "scipy.interpolate", "scipy.spatial", "scipy.optimize", "rosbags", "lerobot",
+         "multiSyncPy", "pandas", "matplotlib", "hydra"]
+WARNING = "cannot write compiled kernels"
+
+#: A child that validates a recording (lfd.demos.first_problems, which calls _all_good: two kernels, two cache
+#: writes) and prints the kernel's cache hits and misses.
+VALIDATE = """
+import json, numpy as np, lfd
+from lfd import demos
+t, x = demos.check_samples(np.arange(5.0), np.ones((5, 2)))
+stats = demos.first_problems.stats
+print(json.dumps({"hits": sum(stats.cache_hits.values()), "misses": sum(stats.cache_misses.values())}))
+"""
+
+
+def _python(code: str, cache: Path | str | None, check: bool = True, prefix: list[str] | None = None):
+    """Run ``code`` in a fresh interpreter with ``NUMBA_CACHE_DIR=cache`` (None: this process's); (stdout's last line
+    as JSON, stderr)."""
+    environment = {**os.environ, **({} if cache is None else {"NUMBA_CACHE_DIR": str(cache)})}
+    command = [*(prefix or []), sys.executable, "-c", textwrap.dedent(code)]
+    done = subprocess.run(command, capture_output=True, text=True, env=environment, cwd=ROOT, timeout=300)
+    if check:
+        assert done.returncode == 0, done.stderr
+    lines = done.stdout.strip().splitlines()
+    return (json.loads(lines[-1]) if lines else None), done.stderr
+
+
+def test_import_lfd_loads_no_heavy_package(tmp_path):
+    loaded, _ = _python(f"""
+        import json, sys, lfd
+        print(json.dumps([name for name in {HEAVY!r} if name in sys.modules]))
+    """, tmp_path)
+    assert loaded == []
+
+
+def _readme_names() -> set[str]:
+    """Every ``from lfd... import a, b`` name and every ``lfd.x.y`` reference of README.md's code blocks."""
+    text = (ROOT / "README.md").read_text()
+    blocks = "\n".join(re.findall(r"```python\n(.*?)```", text, re.S))
+    names = set()
+    for module, imported in re.findall(r"^\s*from (lfd[\w.]*) import ([\w, ]+)", blocks, re.M):
+        names.update(f"{module}.{name.strip()}" for name in imported.split(",") if name.strip())
+    names.update(re.findall(r"\b(lfd(?:\.[A-Za-z_]\w*)+)", blocks))
+    return {name for name in names if not name.endswith((".t", ".x", ".s", ".barycenter"))}
+
+
+def _resolve(dotted: str):
+    """``a.b.c`` as user code reaches it: import the longest module prefix, then attributes."""
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            value = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for part in parts[cut:]:
+            value = getattr(value, part)
+        return value
+    raise ImportError(dotted)
+
+
+def test_every_readme_name_imports_as_documented():
+    names = _readme_names()
+    assert {"lfd.align.GMR", "lfd.metrics.alignment_metrics", "lfd.datasets.export_lerobot",
+            "lfd.retime.retime_set", "lfd.sample_set"} <= names
+    for name in sorted(names):
+        assert _resolve(name) is not None, name
+
+
+@pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.metrics",
+                                     "lfd.pipeline", "lfd.report", "lfd.sampling"])
+def test_every_exported_name_is_the_one_its_module_defines(package):
+    module = importlib.import_module(package)
+    for name in module.__all__:
+        value = getattr(module, name)
+        if hasattr(value, "__module__") and not isinstance(value, type(lfd)) and value.__module__.startswith("lfd"):
+            assert getattr(importlib.import_module(value.__module__), value.__name__) is value, f"{package}.{name}"
+        assert name in dir(module)
+    with pytest.raises(AttributeError, match="no attribute 'nonexistent'"):
+        module.nonexistent  # noqa: B018
+
+
+def test_a_function_named_as_its_module_stays_the_function():
+    importlib.import_module("lfd.metrics.synchrony")  # the import system binds the module on the package: not over it
+    from lfd.metrics import synchrony
+    from lfd.pipeline import instantiate
+
+    assert callable(synchrony) and synchrony.__module__ == "lfd.metrics.synchrony"
+    assert callable(instantiate) and instantiate.__module__ == "lfd.pipeline.instantiate"
+
+
+def _index_files(cache: Path) -> list[Path]:
+    return sorted(cache.rglob("*.nbi"))
+
+
+def test_cache_lives_in_a_folder_per_lfd_and_numba_version(tmp_path):
+    from importlib.metadata import version
+
+    cache = tmp_path / "missing" / "cache"  # created on first use
+    stats, _ = _python(VALIDATE, cache)
+    assert stats == {"hits": 0, "misses": 1}
+    folder = cache / f"lfd-{version('lfd')}-numba-{numba.__version__}"
+    assert [path.name for path in cache.iterdir()] == [folder.name]
+    assert {path.name.split("-")[0] for path in _index_files(folder)} == {"demos._all_good", "demos.first_problems"}
+    assert _python(VALIDATE, cache)[0] == {"hits": 1, "misses": 0}
+
+    # another lfd version's folder is never read
+    folder.rename(cache / f"lfd-0.0.0-numba-{numba.__version__}")
+    assert _python(VALIDATE, cache)[0] == {"hits": 0, "misses": 1}
+    # an index that another numba wrote is never read: its first pickle is numba's version
+    for index in _index_files(folder):
+        with open(index, "rb") as handle:
+            assert pickle.load(handle) == numba.__version__
+            rest = handle.read()
+        index.write_bytes(pickle.dumps("0.0.0") + rest)
+    assert _python(VALIDATE, cache)[0] == {"hits": 0, "misses": 1}
+
+
+def test_stamp_covers_every_file_that_defines_a_kernel(tmp_path):
+    from lfd._cache import KERNEL_LINE, PACKAGE, kernel_sources
+
+    sources = {path.relative_to(PACKAGE).as_posix() for path in kernel_sources()}
+    assert {"demos.py", "sampling/spatial.py", "sampling/pose.py", "metrics/geometry.py", "align/_grid.py"} <= sources
+    for path in PACKAGE.rglob("*.py"):
+        text = path.read_text()
+        decorated = any(line.lstrip().startswith(("@numba.njit", "@numba.jit", "@njit", "@intrinsic"))
+                        for line in text.splitlines())
+        assert decorated == (path.relative_to(PACKAGE).as_posix() in sources), path
+    assert KERNEL_LINE.search(b"    @numba.njit(cache=True)\n") and not KERNEL_LINE.search(b"x = numba.njit\n")
+
+
+def _unwritable_case(tmp_path, mount: str | None):
+    """Validate with an unusable cache folder: (the kernel's cache stats, stderr)."""
+    if mount is None:
+        blocker = tmp_path / "a-file"
+        blocker.write_text("not a folder")
+        cache, prefix = blocker / "cache", None  # neither exists nor can be created
+    else:
+        if shutil.which("unshare") is None:
+            pytest.skip("unshare (util-linux) is needed for a private tmpfs mount")
+        cache = tmp_path / "mount"
+        cache.mkdir()
+        probe = subprocess.run(["unshare", "-rm", "mount", "-t", "tmpfs", "-o", mount, "tmpfs", str(cache)],
+                               capture_output=True, text=True)
+        if probe.returncode != 0:
+            pytest.skip(f"no private tmpfs mount here: {probe.stderr.strip()}")
+        script = f'mount -t tmpfs -o {mount} tmpfs "{cache}" && exec "$@"'
+        prefix = ["unshare", "-rm", "sh", "-c", script, "sh"]
+    return _python(VALIDATE, cache, prefix=prefix)
+
+
+@pytest.mark.parametrize("mount", [None, "ro,size=64k", "size=4k"], ids=["cannot-create", "read-only", "full"])
+def test_an_unwritable_cache_folder_compiles_in_memory_with_one_warning(tmp_path, mount):
+    stats, stderr = _unwritable_case(tmp_path, mount)
+    assert stats == {"hits": 0, "misses": 1}  # compiled, and the run went on
+    assert stderr.count(WARNING) == 1 and "CacheWarning" in stderr, stderr  # two kernels failed to save: one warning
+
+
+#: Two children compile different signatures of one kernel at the same moment into one empty cache (each waits for a
+#: start file), then print what the kernel returned for each input.
+RACE = """
+import json, os, sys, time
+import numpy as np
+import lfd
+from lfd.align._grid import _uniform_rows
+
+inputs = {inputs}
+while not os.path.exists({start!r}):
+    time.sleep(0.001)
+answers = {{name: bool(_uniform_rows(make())) for name, make in inputs.items()}}
+stats = _uniform_rows.stats
+print(json.dumps({{"answers": answers, "hits": sum(stats.cache_hits.values()),
+                  "misses": sum(stats.cache_misses.values())}}))
+"""
+UNIFORM = "np.linspace(0, 1, 9)[None, :]"
+INPUTS_A = {"f8": f"lambda: np.ascontiguousarray({UNIFORM}, dtype=np.float64)",
+            "i8": "lambda: np.array([[0, 1, 2, 3]], dtype=np.int64)",
+            "f8F": f"lambda: np.asfortranarray(np.repeat({UNIFORM}, 2, axis=0))"}
+INPUTS_B = {"f4": f"lambda: np.ascontiguousarray({UNIFORM}, dtype=np.float32)",
+            "i4": "lambda: np.array([[0, 1, 3, 4]], dtype=np.int32)",
+            "f4F": f"lambda: np.asfortranarray(np.repeat({UNIFORM}, 2, axis=0).astype(np.float32))"}
+
+
+def _inputs(table: dict) -> str:
+    return "{" + ", ".join(f"{name!r}: {make}" for name, make in table.items()) + "}"
+
+
+def test_two_processes_writing_the_cache_at_once_leave_it_whole(tmp_path):
+    cache, start = tmp_path / "cache", tmp_path / "start"
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    children = [subprocess.Popen([sys.executable, "-c", RACE.format(inputs=_inputs(table), start=str(start))],
+                                 stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=environment, cwd=ROOT)
+                for table in (INPUTS_A, INPUTS_B)]
+    time.sleep(3.0)  # both children have imported lfd and wait
+    start.touch()
+    results = {}
+    for child in children:
+        out, err = child.communicate(timeout=300)
+        assert child.returncode == 0, err
+        results.update(json.loads(out.strip().splitlines()[-1])["answers"])
+    # oracle: numpy's own check of each row's uniformity
+    expected = {}
+    for name, make in {**INPUTS_A, **INPUTS_B}.items():
+        values = np.asarray(eval(make)(), dtype=float)  # noqa: S307 - the tables above
+        expected[name] = bool(np.allclose(values, np.linspace(values[:, 0], values[:, -1], values.shape[1], axis=1),
+                                          rtol=0, atol=1e-12))
+    assert results == expected and not all(expected.values())
+
+    # a third process loads all six signatures from the cache (none compiled) and gives the same answers
+    third, _ = _python(RACE.format(inputs=_inputs({**INPUTS_A, **INPUTS_B}), start=str(start)), cache)
+    assert third == {"answers": expected, "hits": 6, "misses": 0}
+
+
+def test_warm_up_compiles_every_kernel_with_the_signatures_runs_use():
+    """After ``python -m lfd.warm`` (set-up), a fresh process runs the common paths and every warm-up, and compiles
+    nothing: each kernel loads from the cache (the suite's own, which set-up warmed)."""
+    warmed = subprocess.run([sys.executable, "-m", "lfd.warm", "--if-needed"], capture_output=True, text=True,
+                            cwd=ROOT, timeout=600)
+    assert warmed.returncode == 0, warmed.stderr
+    run, _ = _python("""
+        import json, lfd, lfd.warm
+        from lfd.align import DBA, GMR
+        from lfd.datasets import load_lasa
+        from lfd.pipeline import AlignmentMetrics
+
+        sampled = lfd.sample_set(load_lasa(["Angle"])[0], 0.02)
+        for aligner in (DBA(max_iter=2), GMR(phase="dtw", n_components=3)):
+            AlignmentMetrics()(aligner.fit(sampled), sampled)
+        run = [name for name, kernel in lfd.warm.kernels().items() if sum(kernel.stats.cache_misses.values())]
+        left = lfd.warm.warm()
+        print(json.dumps({"kernels": len(lfd.warm.kernels()), "run": run, "left": left, "warm-up": sorted(
+            name for name, kernel in lfd.warm.kernels().items() if sum(kernel.stats.cache_misses.values()))}))
+    """, None)
+    assert run["kernels"] >= 30
+    assert run == {"kernels": run["kernels"], "run": [], "left": [], "warm-up": []}
