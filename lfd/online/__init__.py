@@ -1,5 +1,7 @@
-"""Online LfD: spatial sampling of live streams (:mod:`lfd.online.stream`)."""
+"""Online LfD: spatial sampling of live streams (:mod:`lfd.online.stream`), the phase of a stream along a skill
+(:mod:`lfd.online.phase`) and the environment state a policy reads at run time (:mod:`lfd.online.environment`)."""
 
+from lfd.online.phase import PhaseEstimator
 from lfd.online.stream import PoseStream, SpatialStream
 
-__all__ = ["PoseStream", "SpatialStream"]
+__all__ = ["PhaseEstimator", "PoseStream", "SpatialStream"]
