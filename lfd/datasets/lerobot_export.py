@@ -255,11 +255,11 @@ def _columns(demo: Demo, features: Mapping[str, dict], action: str, environment_
         state, demo.t, axis=0)
     if _ARC_LENGTH in features:
         columns[_ARC_LENGTH] = demo.s[:, None]
-    if environment_state is not None:
+    if environment_state is not None:  # the run time computes it the same way (lfd.online.environment)
+        from lfd.online.environment import environment_state as state_of
+
         progress = demo.s if environment_state == "arc_length" else demo.t
-        progress = progress - progress[0]
-        phase = progress / progress[-1] if progress[-1] > 0 else np.zeros_like(progress)
-        columns[_ENVIRONMENT] = np.column_stack([phase, np.linalg.norm(demo.x[-1] - demo.x, axis=1)])
+        columns[_ENVIRONMENT] = state_of(progress - progress[0], progress[-1] - progress[0], demo.x, demo.x[-1])
     return {key: np.ascontiguousarray(values, dtype=np.float32) for key, values in columns.items()}
 
 
