@@ -1,6 +1,7 @@
 """Metric inputs that no other test gives: 1-D series, and a true orientation path recorded on the other sign.
 
-Oracles: brute-force numpy (the Hausdorff definition), tslearn's DTW, and scipy's Rotation for rotation angles.
+Oracles: brute-force numpy (the Hausdorff definition), the DTW recursion written out, and scipy's Rotation for rotation
+angles.
 """
 
 from __future__ import annotations
@@ -29,11 +30,20 @@ def test_hausdorff_of_1d_series_is_that_of_their_n_by_1_forms(series):
     assert hausdorff(a, b) == hausdorff(a[:, None], b[:, None]) == hausdorff(a, b[:, None])
 
 
-def test_dtw_score_of_1d_series_is_that_of_their_n_by_1_forms(series):
-    from tslearn.metrics import dtw
+def _dtw_squared(a: np.ndarray, b: np.ndarray) -> float:
+    """The DTW recursion written out (Mueller 2007, eq. 4.5): D[i, j] = c(i, j) + min(D[i-1, j], D[i, j-1],
+    D[i-1, j-1]), the cost squared Euclidean; tslearn's dtw is its square root (no compilation for six numbers)."""
+    total = np.full((len(a) + 1, len(b) + 1), np.inf)
+    total[0, 0] = 0.0
+    for i in range(1, len(a) + 1):
+        for j in range(1, len(b) + 1):
+            total[i, j] = (a[i - 1] - b[j - 1]) ** 2 + min(total[i - 1, j], total[i, j - 1], total[i - 1, j - 1])
+    return float(total[-1, -1])
 
+
+def test_dtw_score_of_1d_series_is_that_of_their_n_by_1_forms(series):
     a, b = series
-    expected = dtw(a[:, None], b[:, None]) ** 2
+    expected = _dtw_squared(a, b)
     assert dtw_score(a, b) == pytest.approx(expected, rel=1e-12)
     assert dtw_score(a, b) == dtw_score(a[:, None], b[:, None])
     assert dtw_score(a, b, root=True) == pytest.approx(np.sqrt(expected), rel=1e-12)

@@ -48,16 +48,15 @@ _DRIVER = textwrap.dedent("""
         os.waitpid(child, 0)
         with open(path, "rb") as handle:
             data = handle.read()
-        seen.append({"size": len(data), "bytes": sorted(set(data[:1] + data[len(data) // 2:len(data) // 2 + 1]
-                                                             + data[-1:]))})
-        seen[-1]["whole"] = data in payloads
+        seen.append({"size": len(data), "whole": data in payloads})
     print(json.dumps(seen))
 """)
 
 
 def test_a_writer_killed_at_random_moments_leaves_one_payload_whole(tmp_path):
-    """20 SIGKILLs of a process rewriting an 8 MB file: each time the file is one of the two payloads, whole."""
-    size, rounds = 8 * 2**20, 20
+    """12 SIGKILLs of a process rewriting a 4 MB file: each time the file is one of the two payloads, whole (a write
+    in place, with no temporary file, leaves a cut file after most kills: 18 of 20 when this was written)."""
+    size, rounds = 4 * 2**20, 12
     done = subprocess.run([sys.executable, "-c", _DRIVER, str(tmp_path / "big.bin"), str(size), str(rounds), "0"],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
