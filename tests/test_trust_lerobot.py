@@ -48,6 +48,14 @@ def test_modes_are_stored_and_a_default_re_export_keeps_them(demos, tmp_path):
     np.testing.assert_allclose(_actions(again), expected, rtol=1e-5, atol=1e-5)
     assert state.shape == expected.shape
 
+    from lerobot.datasets.dataset_tools import merge_datasets
+    from lerobot.datasets.lerobot_dataset import LeRobotDataset
+
+    same = export_lerobot(read, tmp_path / "same", environment_state="time")  # the same meanings: merges
+    merged = merge_datasets([LeRobotDataset("lfd/velocity", root=first), LeRobotDataset("lfd/same", root=same)],
+                            "lfd/merged", output_dir=tmp_path / "merged")
+    assert merged.num_episodes == 2 * len(read)
+
     positions = export_lerobot(read, tmp_path / "positions", action="position")  # another mode: other names
     assert _features(positions)["action"]["names"] == ["position.x", "position.y"]
     assert _features(positions)["action"]["info"]["mode"] == "position"
