@@ -378,7 +378,7 @@ def _pause_segments(t: np.ndarray, x: np.ndarray, duration: float, distance: flo
         warnings.warn(f"{label}: sensor noise of about {sigma:.3g} per axis is too large for pause_distance="
                       f"{distance:g} (average of {widest} samples at most within pause_duration / 4); pauses may be "
                       f"missed or found inside a motion: raise pause_distance to {6 * sigma * np.sqrt(2 / widest):.3g} "
-                      "or more", stacklevel=4)
+                      "or more", stacklevel=3)
         width = widest
     seen = uniform_filter1d(x, width, axis=0, mode="nearest") if width > 1 else x
     sampled = spatial_sampling(t, seen, distance, label=label)
