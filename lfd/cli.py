@@ -244,8 +244,7 @@ def _check_jobs(config, folder: Path, resume: bool) -> None:
             was = " ".join(_what(old[different])) if different < len(old) else "no job"
             now = " ".join(_what(jobs[different])) if different < len(jobs) else "no job"
             _refuse(f"{folder} holds a sweep of {len(old)} jobs of other overrides (job {different} was: {was}; now: "
-                    f"{now}); "
-                    "resume it with the overrides it was started with; nothing was changed")
+                    f"{now}); resume it with the overrides it was started with; nothing was changed")
     numbered = str(OmegaConf.to_container(config.hydra.sweep, resolve=False).get("subdir")) == "${hydra.job.num}"
     for number, job in enumerate(jobs):
         where = f"job {number} ({' '.join(_what(job)) or 'no overrides'})"

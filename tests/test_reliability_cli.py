@@ -7,6 +7,7 @@ is a real ``lfd`` process, every interrupt a real signal. The oracle of a resume
 from __future__ import annotations
 
 import os
+import re
 import shlex
 import signal
 import subprocess
@@ -97,11 +98,12 @@ def test_a_run_whose_every_group_failed_exits_1_with_its_errors_in_the_table(tmp
 
 def test_a_single_run_killed_after_some_groups_keeps_them_and_resume_gives_the_uninterrupted_numbers(tmp_path):
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    run = _start(*FAST, f"hydra.run.dir={cut}", cwd=tmp_path)
+    run = _start("align=euclidean", f"hydra.run.dir={cut}", cwd=tmp_path)  # with its progress bar
     _wait_for(lambda: len(list((cut / "groups").glob("*.json"))) >= 2 or run.poll() is not None)
     run.send_signal(signal.SIGTERM)
     _, stderr = run.communicate(timeout=60)
     assert run.returncode == 128 + signal.SIGTERM, stderr[-2000:]
+    assert re.search(r"^lfd: interrupted: ", stderr, re.M), "the line starts a line, not after the bar"
     kept = pd.read_csv(cut / "metrics.csv")
     assert 2 <= len(kept) < 30, "the run must be cut after some groups, before the last"
     assert f"interrupted: {len(kept)} of 30 groups complete" in stderr
