@@ -11,7 +11,7 @@ export HF_HUB_OFFLINE=1 MPLBACKEND=Agg
 status=0
 .venv/bin/lfd -m experiment=quick "hydra.sweep.dir=$out" || status=$?
 if [ "$status" -eq 0 ] || [ "$status" -eq 1 ]; then
-    .venv/bin/lfd-report "$out"
+    .venv/bin/lfd-report "$out" || [ "$?" -eq 1 ]  # 1: written, but partial (it says what is missing)
     echo "lfd: report in $out/report.md"
 fi
 exit "$status"

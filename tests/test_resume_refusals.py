@@ -60,6 +60,18 @@ def test_lfd_report_of_the_refused_sweeps_folder_is_complete_and_exits_0(sweep, 
     assert "All 2 run(s) complete" in (tmp_path / "report.md").read_text()
 
 
+def test_lfd_report_of_a_sweep_missing_a_job_exits_1_and_says_so(sweep, tmp_path, capsys):
+    import shutil
+
+    partial = tmp_path / "s"
+    shutil.copytree(sweep, partial)
+    shutil.rmtree(partial / "1")
+    with pytest.raises(SystemExit) as exited:
+        report_main([str(partial), "--out", str(tmp_path / "report")])
+    err = capsys.readouterr().err
+    assert exited.value.code == 1 and "partial report: not every run is complete (1 missing)" in err, err
+
+
 def test_a_resume_with_other_runner_values_keeps_the_metrics_bytes(tmp_path):
     run = tmp_path / "run"
     first = _lfd("dataset.shapes=[Angle,CShape]", *FAST, f"hydra.run.dir={run}", cwd=tmp_path)
