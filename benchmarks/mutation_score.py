@@ -165,8 +165,8 @@ MUTANTS = [
            DTWGI),
     Mutant("dtwgi-barycenter-of-unmapped-demos", DTWGI_PY, "mapped = match.apply(x)[match.path[:, 1]]",
            "mapped = x[match.path[:, 1]]", DTWGI),
-    Mutant("euclidean-median", "lfd/align/euclidean.py", "barycenter=euclidean_barycenter(series)",
-           "barycenter=np.median(series, axis=0)", ALIGN),
+    Mutant("euclidean-midrange", "lfd/align/euclidean.py", "barycenter=series.mean(axis=0)",
+           "barycenter=0.5 * (series.min(axis=0) + series.max(axis=0))", ALIGN),
     # --- CPAB
     Mutant("cpab-offset-gradient-sign", CPAB_PY, "d_offset = rest * _expm1_ratio(z)", "d_offset = -rest * _expm1_ratio(z)",
            CPAB),
@@ -195,6 +195,7 @@ H_RUNNER, H_REPORT, H_SAMPLING = f"{H}runner.py::", f"{H}report.py::", f"{H}samp
 H_METRICS, H_MATH, H_ROSBAG, H_EXPORT = f"{H}metrics.py::", f"{H}math.py::", f"{H}rosbag.py::", f"{H}export.py::"
 RUNS_PY, CLAIMS_PY, TABLES_PY = "lfd/report/runs.py", "lfd/report/claims.py", "lfd/report/tables.py"
 ROSBAG_PY, ORIENTATION_PY, RETIME_PY = "lfd/datasets/rosbag.py", "lfd/metrics/orientation.py", "lfd/retime.py"
+RESAMPLE_STAGE_PY = "lfd/pipeline/resample.py"
 
 HELD_OUT = [
     # issue 25: atomic writes, resume's "done", completeness, a claim's direction, the environment state, pose end
@@ -206,6 +207,11 @@ HELD_OUT = [
            "            if not all(path.is_file() for path in paths.values()):",
            '            if not paths[f"groups/{file}.json"].is_file():',
            (f"{H_RUNNER}test_a_deleted_group_file_makes_resume_run_that_group_again",)),
+    Mutant("resume-trusts-edited-group-files", RUNNER_PY,
+           "                changed = [name for name in digest if recorded.get(name) != digest[name]]",
+           "                changed = []",
+           (f"{H_RUNNER}test_a_group_row_edited_after_the_run_is_run_again_or_named",
+            f"{H_RUNNER}test_a_truncated_group_file_is_run_again_or_named")),
     Mutant("run-json-failed-not-recorded", RUNNER_PY,
            '            failed=[row["group"] for row in rows if row.get("error")],', "            failed=[],",
            (f"{H_RUNNER}test_an_interrupted_run_records_running_with_the_groups_done_and_a_failed_one",)),
@@ -234,6 +240,14 @@ HELD_OUT = [
     Mutant("ss-batch-drops-the-end-point", SPATIAL, "        elif count < 2 or include_end:",
            "        elif count < 2:",
            (f"{H_SAMPLING}test_include_end_appends_the_last_sample_in_the_single_the_batch_and_the_set_paths",)),
+    Mutant("stage-ss-drops-include-end", RESAMPLE_STAGE_PY,
+           "out = sample_set(demos, self.delta, tolerance, self.include_end, lam=self.lam)",
+           "out = sample_set(demos, self.delta, tolerance, lam=self.lam)",
+           (f"{H_SAMPLING}test_the_pipeline_stages_pass_include_end_on",)),
+    Mutant("stage-optimal-drops-include-end", RESAMPLE_STAGE_PY,
+           "[sample_demo(demo, result.delta, include_end=self.include_end) for demo",
+           "[sample_demo(demo, result.delta) for demo",
+           (f"{H_SAMPLING}test_the_pipeline_stages_pass_include_end_on",)),
     Mutant("pose-batch-ignores-include-end", POSE_PY,
            "results.append(_finish(t, x, q, out, count, delta, tolerance, lam, include_end, labels[i], has_positions))",
            "results.append(_finish(t, x, q, out, count, delta, tolerance, lam, False, labels[i], has_positions))",

@@ -161,6 +161,16 @@ def test_a_truncated_group_file_is_run_again_or_named(tmp_path, reference, suffi
     _resumed_equals_reference(folder, reference, damaged)
 
 
+def test_a_group_row_edited_after_the_run_is_run_again_or_named(tmp_path, reference):
+    """A valid row file with another value (as a hand edit leaves it): the resume must not carry that value on."""
+    folder = _copy(reference, tmp_path / "run")
+    damaged = folder / "groups" / "b.json"
+    record = json.loads(damaged.read_text())
+    record["row"]["points_mean"] = record["row"]["points_mean"] + 1.0
+    damaged.write_text(json.dumps(record, indent=1) + "\n")
+    _resumed_equals_reference(folder, reference, damaged)
+
+
 @pytest.mark.parametrize("name", [*TABLES, "figures/barycenters.png"])
 @pytest.mark.parametrize("damage", ["deleted", "truncated"])
 def test_every_file_of_the_run_folder_is_rebuilt_by_resume_or_named(tmp_path, reference, name, damage):

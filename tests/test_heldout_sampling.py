@@ -167,3 +167,20 @@ def test_a_nan_on_a_deleted_sample_is_refused_naming_it(n_dims, what):
         spatial_sampling(t, x, DELTA, label="bad")
     with pytest.raises(DemoError, match=rf"demo 'bad': {what} has NaN values"):
         spatial_sampling_batch([t], [x], DELTA, labels=["bad"])
+
+
+def test_the_pipeline_stages_pass_include_end_on():
+    """SpatialResample and OptimalSpatialResample with include_end: every demo ends on its recording's last sample."""
+    from lfd.pipeline import OptimalSpatialResample, SpatialResample
+    from lfd.sampling import default_tolerance
+
+    recordings = [_line(length, 60) for length in (1.05, 0.77)]
+    demos = DemoSet(tuple(Demo(t=t, x=x, label=f"d{i}") for i, (t, x, _) in enumerate(recordings)), name="lines")
+    fixed = SpatialResample(DELTA, include_end=True)(demos)
+    for out, (t, x, direction), length in zip(fixed, recordings, (1.05, 0.77), strict=True):
+        s, points = _expected_line(length, direction)
+        np.testing.assert_allclose(out.s, s, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(out.x, points, rtol=0, atol=1e-12)
+    optimal = OptimalSpatialResample(max_hausdorff=0.05, tolerance=0.01, delta_start=0.05, include_end=True)(demos)
+    for out, (t, x, _), delta in zip(optimal, recordings, optimal.meta["resample"]["delta"], strict=True):
+        assert np.linalg.norm(out.x[-1] - x[-1]) <= default_tolerance(delta)
