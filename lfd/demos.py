@@ -72,6 +72,20 @@ def first_problems(t, x):  # pragma: no cover - compiled
     return bad_t, bad_x, decreasing
 
 
+@numba.njit(cache=True, nogil=True)
+def _normalized(q, tolerance):  # pragma: no cover - compiled
+    """``q`` (n, 4) divided by its norms, or an empty array when a norm is more than ``tolerance`` off 1 (or not
+    finite): one pass, for the compiled callers that check the values themselves."""
+    out = np.empty_like(q)
+    for i in range(q.shape[0]):
+        norm = np.sqrt(q[i, 0] * q[i, 0] + q[i, 1] * q[i, 1] + q[i, 2] * q[i, 2] + q[i, 3] * q[i, 3])
+        if not abs(norm - 1.0) <= tolerance:
+            return out[:0]
+        for k in range(4):
+            out[i, k] = q[i, k] / norm
+    return out
+
+
 def check_samples(t, x, label: str = "demo", scan: bool = True) -> tuple[np.ndarray, np.ndarray]:
     """Validate one recording; return ``t`` (N,) and ``x`` (N, d) as float64 arrays (not copied when they already are).
 
@@ -154,8 +168,8 @@ def check_orientations(
     if q.shape[0] != n_samples:
         raise DemoError(f"{where}: t has {n_samples} samples but q has {q.shape[0]}")
     if not scan and not normalize:  # the caller's compiled pass checks the values; a unit-enough input is normalized
-        norms = np.sqrt(np.einsum("ij,ij->i", q, q))
-        return q / norms[:, None] if np.all(np.abs(norms - 1.0) <= UNIT_TOLERANCE) else q
+        unit = _normalized(q, UNIT_TOLERANCE)
+        return unit if unit.shape[0] == q.shape[0] else q
     finite = np.isfinite(q).all(axis=1)
     if not finite.all():
         kind = "NaN" if np.isnan(q).any() else "infinite"
