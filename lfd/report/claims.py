@@ -392,3 +392,42 @@ def paper_claims(values, t2_groups: Iterable[str] | None = None) -> list[Verdict
     verdicts += [f7b_premise(f7b), f7b_finer(f7b), f7b_dtw_direction(f7b), f6b_components(part("f6b")),
                  f1b_more_demos(part("f1b"))]
     return verdicts
+
+
+def policy_phase_variable(rows, metric: str = "policy_hausdorff_truth", confidence: float = 0.95) -> Verdict:
+    """Is a skill easier to imitate with arc length as the phase variable than with time? (lfd's question, issue 21)
+
+    ``rows``: one per (seed, phase variable) of the ``metrics.policy`` stage (:class:`lfd.pipeline.policy.PolicyRollout`),
+    with columns ``policy_seed``, ``policy_phase`` (``"arc_length"`` or ``"time"``), ``metric`` (lower is better) and
+    ``policy_success``. Seeds with both arms are paired; the difference time - arc length per seed gives a mean and a
+    t interval at ``confidence``. kept: the interval lies above 0 (arc length lower); not kept: it lies below 0
+    (time lower), or it holds 0 (no difference shown); not testable here: fewer than 2 paired seeds.
+    """
+    import pandas as pd
+    from scipy.stats import t as student
+
+    claim = f"arc length as the phase variable gives a lower {metric} than time (paired over seeds)"
+    table = pd.DataFrame(list(rows) if not isinstance(rows, pd.DataFrame) else rows)
+    needed = {"policy_seed", "policy_phase", metric, "policy_success"}
+    if not needed <= set(table.columns):
+        return Verdict(claim, NOT_TESTABLE, f"the rows lack {sorted(needed - set(table.columns))}")
+    wide = table.pivot_table(index="policy_seed", columns="policy_phase", values=[metric, "policy_success"],
+                             aggfunc="mean")
+    if ("arc_length" not in wide[metric]) or ("time" not in wide[metric]):
+        return Verdict(claim, NOT_TESTABLE, "one phase variable has no rows")
+    paired = wide.dropna()
+    n = len(paired)
+    if n < 2:
+        return Verdict(claim, NOT_TESTABLE, f"{n} seed(s) with both phase variables; a comparison needs 2 or more")
+    arc, clock = paired[metric]["arc_length"].to_numpy(float), paired[metric]["time"].to_numpy(float)
+    differences = clock - arc
+    mean, spread = float(differences.mean()), float(differences.std(ddof=1))
+    half = float(student.ppf(0.5 + confidence / 2, n - 1)) * spread / np.sqrt(n)
+    low, high = mean - half, mean + half
+    verdict = KEPT if low > 0 else NOT_KEPT
+    direction = ("arc length lower" if low > 0 else "time lower" if high < 0 else "no difference shown")
+    success = paired["policy_success"]
+    numbers = (f"{n} seeds; {metric}: arc length {_g(arc.mean())}, time {_g(clock.mean())}; time - arc length "
+               f"{_g(mean)}, {confidence:.0%} interval [{_g(low)}, {_g(high)}]: {direction}; success rate: arc length "
+               f"{_g(success['arc_length'].mean())}, time {_g(success['time'].mean())}")
+    return Verdict(claim, verdict, numbers)
