@@ -127,8 +127,8 @@ class PhasePolicy:
 
         state = np.asarray(state, dtype=np.float64)
         environment = self.environment(state[: self.environment.goal.shape[0]], self.step / self.fps)
-        observation = {"observation.state": torch.as_tensor(state, dtype=torch.float32),
-                       "observation.environment_state": torch.as_tensor(environment)}
+        observation = {"observation.state": torch.tensor(state, dtype=torch.float32),
+                       "observation.environment_state": torch.tensor(environment)}
         self.last_observation = observation
         with torch.no_grad():
             action = self.postprocess(self.policy.select_action(self.preprocess(observation)))
