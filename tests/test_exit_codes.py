@@ -62,7 +62,9 @@ def test_runner_values_no_run_could_use_are_refused_by_their_key(runner, message
 def test_a_refused_command_exits_2_in_one_line_before_anything_is_written(tmp_path, arguments, expected):
     folder = tmp_path / "out"
     dir_key = "hydra.sweep.dir" if "-m" in arguments else "hydra.run.dir"
-    done = _lfd(*FAST, *arguments, f"{dir_key}={folder}", cwd=tmp_path)
+    flags = [argument for argument in arguments if argument == "-m"]
+    overrides = [argument for argument in arguments if argument != "-m"]
+    done = _lfd(*flags, *FAST, *overrides, f"{dir_key}={folder}", cwd=tmp_path)  # the test's own after FAST
     lines = done.stderr.strip().splitlines()
     assert done.returncode == 2 and len(lines) == 1 and lines[0].startswith(expected), done.stderr[-2000:]
     assert not folder.exists()  # no run.json left at running: the corrected command runs in this folder
