@@ -350,6 +350,33 @@ def _noise_std(x: np.ndarray) -> float:
     return float(np.median(second, axis=0).max()) / (0.6744897501960817 * np.sqrt(6.0))
 
 
+def _pauses(bounds: np.ndarray, where: np.ndarray, duration: float, radius: float, reach: int = 8) -> list:
+    """The pauses among spatial samples: (k, m) where the points k..m stay within ``radius`` of point k from
+    ``bounds[k]`` to ``bounds[m]``, for longer than ``duration``; overlapping ones merged.
+
+    Points in motion are ``distance`` apart, so a run within ``2 distance`` holds a few of them; each point's run is
+    looked at over its next ``reach`` points (vectorized), and a longer rest, seen as overlapping runs, is merged
+    back into one.
+    """
+    count = len(bounds)
+    last = np.arange(count)  # the last point of each point's run
+    inside = np.ones(count, dtype=bool)
+    for offset in range(1, min(reach, count - 1) + 1):
+        near = np.zeros(count, dtype=bool)
+        near[:-offset] = np.linalg.norm(where[offset:] - where[:-offset], axis=1) <= radius
+        inside &= near
+        last[inside] = np.arange(count)[inside] + offset
+    starts = np.flatnonzero((last > np.arange(count)) & (bounds[last] - bounds > duration))
+    pauses: list[tuple[int, int]] = []
+    for k in starts:
+        m = int(last[k])
+        if pauses and k <= pauses[-1][1]:  # overlaps the one before: one rest
+            pauses[-1] = (pauses[-1][0], max(pauses[-1][1], m))
+        else:
+            pauses.append((int(k), m))
+    return pauses
+
+
 def _pause_segments(t: np.ndarray, x: np.ndarray, duration: float, distance: float, label: str) -> list[slice]:
     """The moving stretches of a recording between stationary intervals longer than ``duration`` seconds.
 
@@ -384,16 +411,7 @@ def _pause_segments(t: np.ndarray, x: np.ndarray, duration: float, distance: flo
     sampled = spatial_sampling(t, seen, distance, label=label)
     bounds = np.concatenate([sampled.t, [t[-1]]])
     where = np.vstack([sampled.x, seen[-1:]])
-    pauses, k = [], 0  # (k, m): the path stays within 2 distance of point k from bounds[k] to bounds[m]
-    while k < len(bounds) - 1:
-        m = k
-        while m + 1 < len(bounds) and np.linalg.norm(where[m + 1] - where[k]) <= 2.0 * distance:
-            m += 1
-        if m > k and bounds[m] - bounds[k] > duration:
-            pauses.append((k, m))
-            k = m
-        else:
-            k += 1
+    pauses = _pauses(bounds, where, duration, 2.0 * distance)
     segments, start_sample, start_step = [], 0, 0
     for pause in [*pauses, None]:
         if pause is None:
