@@ -1,8 +1,8 @@
 """Per-sample latency of streaming spatial sampling (lfd.online) on the AutoLab 17 recordings (1 kHz, 3-D).
 
 Each recording is pushed sample by sample (``push(t, x)`` with ``x`` a row of the recording), every push timed with
-``time.perf_counter_ns``; the amortized figure is the total time over the samples, the percentiles are of the single
-pushes. Also: the same samples in chunks of 10 (10 ms of a 1 kHz stream) and pose streams (position and orientation).
+``time.perf_counter_ns`` for the percentiles; the amortized figures time the loop without a clock per push, in wall
+time and in this thread's CPU time (which leaves out the time other processes hold the core). Also: the same samples in chunks of 10 (10 ms of a 1 kHz stream) and pose streams (position and orientation).
 The best of ``--repeats`` runs is kept (the least disturbed by other processes). Run:
 ``nice -n 10 .venv/bin/python benchmarks/bench_online.py``.
 """
@@ -54,17 +54,24 @@ def time_single(stream, samples, pose: bool) -> np.ndarray:
     return np.concatenate(timings)
 
 
-def time_chunks(stream, samples, size: int) -> float:
-    """Nanoseconds per sample when pushed in chunks of ``size``."""
-    total, count = 0, 0
+def time_loop(stream, samples, size: int | None) -> tuple[float, float]:
+    """Nanoseconds per sample, wall and CPU (``time.thread_time_ns``: this thread's, so time spent preempted by
+    other processes does not count), pushed one by one (``size=None``) or in chunks of ``size``, no clock per push."""
+    wall, cpu, count = 0, 0, 0
     for t, x, _ in samples:
         stream.reset()
-        start = time.perf_counter_ns()
-        for a in range(0, t.shape[0], size):
-            stream.push(t[a : a + size], x[a : a + size])
-        total += time.perf_counter_ns() - start
+        times = t.tolist()
+        start, start_cpu = time.perf_counter_ns(), time.thread_time_ns()
+        if size is None:
+            for i in range(t.shape[0]):
+                stream.push(times[i], x[i])
+        else:
+            for a in range(0, t.shape[0], size):
+                stream.push(t[a : a + size], x[a : a + size])
+        wall += time.perf_counter_ns() - start
+        cpu += time.thread_time_ns() - start_cpu
         count += t.shape[0]
-    return total / count
+    return wall / count, cpu / count
 
 
 def main() -> None:
@@ -81,15 +88,20 @@ def main() -> None:
     for name, stream, is_pose in (("positions", position, False), ("poses (lam 0.1 m/rad)", pose, True)):
         best = min((time_single(stream, samples, is_pose) for _ in range(args.repeats)), key=lambda spent: spent.sum())
         rows.append((name, best.sum() / best.size / 1e3, *(np.percentile(best, [50, 99]) / 1e3), best.max() / 1e3))
-    chunked = min(time_chunks(position, samples, 10) for _ in range(args.repeats)) / 1e3
+    loops = {size: [time_loop(position, samples, size) for _ in range(args.repeats)] for size in (None, 10)}
+    amortized = {size: (min(wall for wall, _ in runs) / 1e3, min(cpu for _, cpu in runs) / 1e3)
+                 for size, runs in loops.items()}
     print(f"# streaming SS, AutoLab 17: {len(samples)} recordings, {n_samples} samples at 1 kHz, delta = "
           f"{args.delta * 1e3:g} mm; best of {args.repeats}; {platform.processor() or platform.machine()}, "
           f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.1f}")
-    print("| stream | amortized (us/sample) | p50 (us) | p99 (us) | max (us) |")
-    print("|---|---|---|---|---|")
+    print("| stream | amortized wall (us/sample) | amortized CPU (us/sample) | p50 (us) | p99 (us) | max (us) |")
+    print("|---|---|---|---|---|---|")
+    wall, cpu = amortized[None]
+    print(f"| positions, one sample a push, no clock per push | {wall:.2f} | {cpu:.2f} | | | |")
     for name, mean, p50, p99, worst in rows:
-        print(f"| {name}, one sample a push | {mean:.2f} | {p50:.2f} | {p99:.2f} | {worst:.1f} |")
-    print(f"| positions, chunks of 10 samples | {chunked:.3f} | | | |")
+        print(f"| {name}, one sample a push, clocked | {mean:.2f} | | {p50:.2f} | {p99:.2f} | {worst:.1f} |")
+    wall, cpu = amortized[10]
+    print(f"| positions, chunks of 10 samples | {wall:.3f} | {cpu:.3f} | | | |")
 
 
 if __name__ == "__main__":
