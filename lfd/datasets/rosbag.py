@@ -24,11 +24,12 @@ or ``"mixed"`` for a folder of bags that differ.
 
 Demonstrations are split by bag file (one bag, or a folder of bags), then within each bag by a list of
 ``(start, end)`` times or by pauses. A pause is found on the arc length, as spatial sampling sees it: the path is
-sampled every ``pause_distance``, and a step that takes longer than ``pause_duration`` seconds is a stationary
-interval (default: a second; a shorter hesitation stays inside its demonstration). Gaussian sensor noise would add
-arc length at rest; the positions the detector sees are averaged over as many samples as bring a robust estimate of
-the noise well below ``pause_distance`` (none for clean data), so that noise neither cuts a pause into two nor
-becomes a demonstration of its own.
+sampled every ``pause_distance``, and where its points stay within ``2 pause_distance`` for longer than
+``pause_duration`` seconds (default: a second; a shorter hesitation stays inside its demonstration), that is a
+stationary interval. Gaussian sensor noise would add arc length at rest (single points around the rest); the
+positions the detector sees are averaged over as many samples as bring a robust estimate of the noise well below
+``pause_distance`` (none for clean data), and the rest's few noisy points stay within the ``2 pause_distance`` ball,
+so that noise neither cuts a pause into two nor becomes a demonstration of its own.
 
 Every check runs before any demonstration is built, and each error names the bag, the topic and the problem.
 """
