@@ -73,6 +73,7 @@ def test_a_write_that_raises_after_it_started_leaves_the_old_file(tmp_path):
     with pytest.raises(UnicodeEncodeError):
         write_atomic(target, "group,rho\na,\udc80\n")
     assert target.read_bytes() == b"group,rho\na,0.5\n"
+    assert sorted(path.name for path in tmp_path.iterdir()) == ["table.csv"]  # no temporary file left behind
     write_atomic(target, "group,rho\nb,0.25\n")  # and a good write replaces it
     assert target.read_bytes() == b"group,rho\nb,0.25\n"
 

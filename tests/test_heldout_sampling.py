@@ -184,3 +184,19 @@ def test_the_pipeline_stages_pass_include_end_on():
     optimal = OptimalSpatialResample(max_hausdorff=0.05, tolerance=0.01, delta_start=0.05, include_end=True)(demos)
     for out, (t, x, _), delta in zip(optimal, recordings, optimal.meta["resample"]["delta"], strict=True):
         assert np.linalg.norm(out.x[-1] - x[-1]) <= default_tolerance(delta)
+
+
+@pytest.mark.parametrize("positions", [False, True])
+def test_a_decreasing_time_on_a_deleted_pose_sample_is_refused_naming_it(positions):
+    """The pose kernel: 400 samples of a 0.4 rad turn, 0.1 rad steps: sample 150 is deleted, its time goes back."""
+    n = 400
+    q = _quaternion([0, 1, 0], np.linspace(0.0, 0.4, n))
+    x = np.linspace(0.0, 0.04, n)[:, None] * np.array([1.0, 0.0, 0.0]) if positions else None
+    t = np.linspace(0.0, 4.0, n)
+    t[150] = t[149] - 0.005
+    pattern = r"demo 'bad': times are not non-decreasing \(t\[150\]"
+    lam = 1.0 if positions else None
+    with pytest.raises(DemoError, match=pattern):
+        pose_spatial_sampling(t, x, q, DELTA, lam=lam, label="bad")
+    with pytest.raises(DemoError, match=pattern):
+        pose_spatial_sampling_batch([t], None if x is None else [x], [q], DELTA, lam=lam, labels=["bad"])
