@@ -1,12 +1,12 @@
 # lfd: one pipeline, load -> resample -> align -> metrics, over every group of the dataset.
-#   lfd                                   # LASA, spatial sampling, GMR
+#   lfd                                   # LASA, spatial sampling, the soft-DTW barycenter: the default skill
 #   lfd dataset=autolab resample=time align=dba
 #   lfd -m experiment=t2                  # a paper comparison, as a sweep (joblib launcher)
 defaults:
   - _self_
   - dataset: lasa
-  - resample: ss
-  - align: gmr
+  - resample: ss_skill    # the default skill: the most accurate across docs/skill_accuracy.md's families
+  - align: softdtw_skill
   - metrics: alignment
   - pipeline: null
   - t2_inputs: common   # T2's input per method: common, or paper (conf/t2_inputs/)

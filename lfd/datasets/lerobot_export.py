@@ -576,8 +576,17 @@ def barycenter_demo(demos: DemoSet, aligner, fps: float, law=None) -> Demo:
     return retime(path, law, fps, lam=demos.meta.get("lam")).to_demo(label)
 
 
-def _aligner(method: str, parser: argparse.ArgumentParser):
+#: ``--barycenter`` with no method: the default skill of ``lfd`` (conf/align/softdtw_skill.yaml, docs/skill_accuracy.md)
+DEFAULT_BARYCENTER = "default"
+
+
+def _aligner(method: str, parser: argparse.ArgumentParser, delta: float | None = None):
     import lfd.align as align
+
+    if method == DEFAULT_BARYCENTER:  # soft-DTW on 150 points, gamma = delta^2 of the spatial sampling
+        if delta is None:
+            parser.error("--barycenter alone (the default skill: soft-DTW on the SS samples, gamma = delta^2) needs --ss")
+        return align.SoftDTW(gamma=delta**2, n_points=150)
 
     available = {
         value.name: value
@@ -733,7 +742,9 @@ def _parser() -> argparse.ArgumentParser:
                              "ACT/Diffusion policies; arc_length needs --ss")
     parser.add_argument("--names", nargs="+", metavar="NAME", help="names of the position dimensions")
     parser.add_argument("--robot-type", help="robot_type stored in meta/info.json")
-    parser.add_argument("--barycenter", metavar="METHOD", help="add each set's barycenter (an lfd.align name)")
+    parser.add_argument("--barycenter", metavar="METHOD", nargs="?", const=DEFAULT_BARYCENTER,
+                        help="add each set's barycenter: an lfd.align name, or alone lfd's default skill (soft-DTW "
+                             "on the SS samples, gamma = delta^2; needs --ss)")
     parser.add_argument("--overwrite", action="store_true",
                         help="replace an existing target (a LeRobot dataset or an empty folder only)")
     _source_arguments(parser)
@@ -782,7 +793,7 @@ def _export(argv: Sequence[str] | None) -> int:
     if args.environment_state == "arc_length" and args.ss is None:
         parser.error("--environment-state arc_length needs --ss: raw data has no arc length (or use time)")
     law = _law(args, parser) if args.ss is not None else None
-    aligner = _aligner(args.barycenter, parser) if args.barycenter else None
+    aligner = _aligner(args.barycenter, parser, args.ss) if args.barycenter else None
     target = Path(args.target).absolute()
     _recover(target, "lfd-export")  # a killed export's lock and partial folder; a dataset it held goes back
     _replaceable(target, args.overwrite, "--overwrite", "")  # before any work
