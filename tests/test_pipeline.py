@@ -104,7 +104,7 @@ def test_unknown_stage_name_lists_the_choices(tmp_path):
 
 
 def test_misspelt_key_names_the_keys_there_are(tmp_path):
-    done = _lfd("align.n_component=3", cwd=tmp_path)
+    done = _lfd("align=gmr", "align.n_component=3", cwd=tmp_path)
     assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1, done.stderr
     assert "'align' has no key 'n_component'; did you mean 'align.n_components'?" in done.stderr
 

@@ -120,3 +120,16 @@ def test_default_barycenter_of_noisy_circles_with_pauses_is_within_3_mm(tmp_path
         barycenter = align.fit(resample(group)).barycenter
         assert _circle_error(barycenter, centres[group.name]) <= 3e-3, group.name
     assert OmegaConf.select(config, "align._target_") is not None
+
+
+def test_lfd_export_barycenter_alone_is_the_default_skill():
+    from lfd.align import SoftDTW
+    from lfd.datasets.lerobot_export import DEFAULT_BARYCENTER, _aligner, _parser
+
+    parser = _parser()
+    args = parser.parse_args(["lasa", "out", "--ss", "0.005", "--barycenter"])
+    aligner = _aligner(args.barycenter, parser, args.ss)
+    assert args.barycenter == DEFAULT_BARYCENTER and isinstance(aligner, SoftDTW)
+    assert (aligner.gamma, aligner.n_points) == (pytest.approx(0.005**2), 150)
+    with pytest.raises(SystemExit):
+        _aligner(DEFAULT_BARYCENTER, parser, None)  # no SS step: refused, naming --ss
