@@ -101,7 +101,8 @@ def test_pose_end_point_with_positions_in_the_set_path():
     q[-1] *= -1.0  # the recording's last quaternion on the other sign
     length = np.hypot(length_p, lam * total)
     demo = Demo(t=np.linspace(0.0, 2.0, n), x=x, q=q, label="pose")
-    out = lfd.sample_set(DemoSet((demo, demo.with_data(t=demo.t * 2.0, x=demo.x)), name="p"), DELTA, include_end=True, lam=lam)
+    slower = demo.with_data(t=demo.t * 2.0, x=demo.x)
+    out = lfd.sample_set(DemoSet((demo, slower), name="p"), DELTA, include_end=True, lam=lam)
     fractions = np.append(np.arange(int(length / DELTA) + 1) * DELTA, length) / length
     for sampled in out:
         np.testing.assert_allclose(sampled.s, fractions * length, rtol=0, atol=1e-9)
