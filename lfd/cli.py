@@ -44,6 +44,7 @@ __all__ = [
     "export_main",
     "main",
     "report_main",
+    "run",
     "run_command",
 ]
 
@@ -578,9 +579,20 @@ def _explain_overrides(arguments: list[str]) -> list[str]:
     from hydra.core.global_hydra import GlobalHydra
     from omegaconf import OmegaConf
 
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    parser = OverridesParser.create()
+    lines = []
+    for argument in arguments:
+        try:
+            parser.parse_override(argument)
+        except Exception as error:  # noqa: BLE001 - Hydra's grammar refused it: say which one
+            lines.append(f"{argument}: not an override Hydra can read ({_first_line(str(error))})")
+    if lines:
+        return lines
     root = conf_dir()
     pairs = [argument.lstrip("+~").split("=", 1) for argument in arguments if "=" in argument]
-    lines, choices = [], []
+    choices = []
     for key, value in pairs:
         if "." in key or key.startswith("hydra") or "@" in key:
             continue
@@ -639,6 +651,25 @@ def main() -> None:
     Exits with the module's codes: 0 all groups succeeded, 1 some failed, 2 config or input error, 3 a bug, 130 / 143
     interrupted.
     """
+    _exit(run())
+
+
+def run() -> int:
+    """``lfd`` on ``sys.argv`` in this process: the exit code of :func:`main`, without exiting.
+
+    The launcher's worker processes stay for the next call: ``scripts/reproduce.py`` runs every sweep this way, so a
+    worker imports lfd and loads its compiled kernels once for all of them (joblib reuses its loky executor while
+    ``n_jobs`` and its options stay the same).
+    """
+    try:
+        return _run()
+    finally:
+        _let_go()
+        _STDERR.release()
+
+
+def _run() -> int:
+    vars(_SESSION).update(vars(_Session()))  # a second run in this process starts afresh
     signal.signal(signal.SIGINT, _on_signal)  # first: a signal during the imports below gets its line and code too
     signal.signal(signal.SIGTERM, _on_signal)
     os.environ["LFD_MAIN_PID"] = str(os.getpid())  # the launcher's workers end with this process (see _task)
@@ -649,7 +680,6 @@ def main() -> None:
     else:
         _STDERR.hold()
     app = hydra.main(config_path=str(conf_dir()), config_name="config", version_base="1.3")(_task)
-    code = EXIT_OK
     try:
         app()
     except SystemExit as exit_:
@@ -660,19 +690,17 @@ def main() -> None:
             lines = _explain_overrides([argument for argument in sys.argv[1:] if not argument.startswith("-")])
             for line in (lines or [_first_line(held)])[:2]:
                 print(f"lfd: {line}", file=sys.stderr)
-            _exit(EXIT_USAGE)
+            return EXIT_USAGE
         elif exit_.code == 1:  # an error Hydra reported after the run started: a job crashed
-            _exit(EXIT_INTERNAL)
+            return EXIT_INTERNAL
         else:
-            _exit(exit_.code if isinstance(exit_.code, int) else EXIT_USAGE)
+            return exit_.code if isinstance(exit_.code, int) else EXIT_USAGE
     except Exception:  # noqa: BLE001 - only with LFD_DEBUG (HYDRA_FULL_ERROR): Hydra raised instead of exiting
         traceback.print_exc()
-        _exit(EXIT_USAGE if _SESSION.mode == "" else EXIT_INTERNAL)
+        return EXIT_USAGE if _SESSION.mode == "" else EXIT_INTERNAL
     if _SESSION.mode == "multirun" and _SESSION.folder is not None:
-        code = _sweep_outcome(_SESSION.folder)
-    else:
-        code = _SESSION.outcome or EXIT_OK
-    _exit(code)
+        return _sweep_outcome(_SESSION.folder)
+    return _SESSION.outcome or EXIT_OK
 
 
 def report_main(argv: list[str] | None = None) -> None:
