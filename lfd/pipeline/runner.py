@@ -131,7 +131,8 @@ def die_with_parent(parent: int) -> None:
     """In a worker process: end this process with SIGKILL when its parent ``parent`` ends (even by SIGKILL).
 
     Linux only (``prctl(PR_SET_PDEATHSIG)``); elsewhere nothing is done. The kernel sends the signal when the thread
-    that started the worker ends; joblib starts them from the thread that runs ``Parallel``.
+    that started the worker ends: loky starts its workers from the thread that submits to the pool (the one running
+    ``Parallel``) or, to replace a dead one, from the pool's manager thread; both live as long as the pool.
     """
     if not sys.platform.startswith("linux"):
         return
