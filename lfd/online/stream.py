@@ -27,7 +27,7 @@ import numba
 import numpy as np
 from numba import types
 
-from lfd.demos import UNIT_TOLERANCE, DemoError
+from lfd.demos import UNIT_TOLERANCE, DemoError, _normalized
 from lfd.sampling.pose import (
     _NORM_SQ_HIGH,
     _NORM_SQ_LOW,
@@ -524,6 +524,11 @@ class PoseStream:
         Match tolerance, default ``delta * 1e-3``.
     label : str
         Names the stream in error messages.
+
+    Notes
+    -----
+    Quaternions within 1e-6 of unit are divided by their norm first, by the function the batch uses
+    (``lfd.demos._normalized``), so that the outputs are the batch's bit for bit.
     """
 
     def __init__(self, n_dims: int, delta: float, lam: float | None = None, tolerance: float | None = None,
@@ -585,9 +590,8 @@ class PoseStream:
                 raise DemoError(f"stream '{self.label}': times {t.shape}, positions {x.shape} and orientations "
                                 f"{q.shape} at sample {int(self._state[_SEEN])}, expected (n,), (n, {self.n_dims}) "
                                 "and (n, 4)")
-        norms = np.sqrt(np.einsum("ij,ij->i", q, q))  # as check_orientations makes the batch's input unit
-        if np.all(np.abs(norms - 1.0) <= UNIT_TOLERANCE):
-            q = q / norms[:, None]
+        unit = _normalized(q, UNIT_TOLERANCE)  # as check_orientations makes the batch's input unit
+        q = unit if unit.shape[0] == q.shape[0] else q
         count = _NEED_ROOM
         while count == _NEED_ROOM:
             count = self._push(self._state, t, x, q, *self._window, *self._scratch, *self._out)
