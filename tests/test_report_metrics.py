@@ -144,11 +144,11 @@ def test_the_own_reference_is_the_set_each_pipeline_built_its_barycenter_from(ar
         stage.reference_sets(arcs)
 
 
-def _t3_rows(hausdorff: dict[str, float], dtw: dict[str, float]) -> pd.DataFrame:
+def _t3_rows(hausdorff: dict[str, float], dtw: dict[str, float], references=("recordings", "ss")) -> pd.DataFrame:
     rows = []
     for label in T3_ORDER:
         per_demo = {}
-        for reference in ("recordings", "ss"):
+        for reference in references:
             per_demo[f"hausdorff_{reference}"] = [hausdorff[label] * f for f in (0.9, 1.0, 1.1)]
             per_demo[f"dtw_{reference}"] = [dtw[label] * f for f in (0.9, 1.0, 1.1)]
         row = {"experiment": "t3", "label": label, "group": "17", "error": "", "run": label.replace("/", "_"),
@@ -171,3 +171,27 @@ def test_t3_section_states_each_order_separately_and_writes_its_comparison(tmp_p
     row = table[(table["method"] == "TIME/GMR") & (table["domain"] == "recordings") & (table["metric"] == "hausdorff")]
     assert row["mean"].item() == pytest.approx(2.4) and row["paper_mean"].item() == 2.4
     assert str(row["within_tolerance"].item()) == "True"
+
+
+def test_t3_paper_reading_is_shown_beside_the_same_reference_one_with_its_d_dtw_ratios(tmp_path):
+    """Each pipeline against its own processed set: a column 'reading', and d_DTW over TIME/GMR's beside the paper's
+    (1.34, 0.96, 0.09, 0.06 in its Table III: ratios 1, 0.716, 0.0672, 0.0448)."""
+    rows = _t3_rows({"TIME/GMR": 0.024, "DTW/GMR": 0.021, "SS/GMR": 0.020, "SS/DTAN": 0.009},
+                    {"TIME/GMR": 1.0, "DTW/GMR": 0.9, "SS/GMR": 0.05, "SS/DTAN": 0.1},
+                    references=("recordings", "own"))
+    rows.to_csv(tmp_path / "metrics.csv", index=False)
+    text = write_report(tmp_path).read_text()
+    table = pd.read_csv(tmp_path / "t3_paper_comparison.csv", keep_default_na=False)
+    assert list(table.columns[:2]) == ["reading", "method"]
+    assert set(zip(table["reading"], table["domain"], strict=True)) == {("same reference", "recordings"),
+                                                                         ("paper", "own")}
+    dtw = table[(table["reading"] == "paper") & (table["metric"] == "dtw")].set_index("method")
+    assert dtw["ratio_to_time_gmr"].to_dict() == pytest.approx({"TIME/GMR": 1.0, "DTW/GMR": 0.9, "SS/GMR": 0.05,
+                                                                "SS/DTAN": 0.1})
+    assert dtw["paper_ratio_to_time_gmr"].to_dict() == pytest.approx(
+        {"TIME/GMR": 1.0, "DTW/GMR": 0.96 / 1.34, "SS/GMR": 0.09 / 1.34, "SS/DTAN": 0.06 / 1.34})
+    # within 1.5: TIME/GMR, DTW/GMR (x1.26), SS/GMR (x0.74); not SS/DTAN (x2.23)
+    assert "within a factor 1.5 of the paper's for 3 of 4 pipelines" in text
+    assert "SS/DTAN 0.1 (paper 0.0448, x2.23) ✗" in text
+    assert "**The paper's reading** (not a fair comparison, no verdict)" in text
+    assert "T3 order on dtw_own" not in text  # the verdicts stay on the same reference sets

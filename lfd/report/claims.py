@@ -326,7 +326,8 @@ def f6b_components(values, parameter: str = "align.n_components",
     return Verdict(claim, _of_parts(holds for _, holds in cells), "; ".join(text for text, _ in cells), quote)
 
 
-def f1b_more_demos(values, metric: str = "truth_hausdorff", parameter: str = "n_demos", alpha: float = ALPHA) -> Verdict:
+def f1b_more_demos(values, metric: str = "truth_hausdorff", parameter: str = "n_demos",
+                   alpha: float = ALPHA) -> Verdict:
     """Fig. 1b: more demonstrations give a more accurate GMR barycenter (error to the true path), over seeds.
 
     Every group is a seed of the synthetic set. For every pipeline: the mean error over seeds falls with D (Spearman

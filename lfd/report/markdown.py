@@ -204,8 +204,8 @@ def _t2_table(rows: list[dict], methods: list[str], with_paper: bool) -> str:
                 line.append(cell)
             lines.append(line)
     for domain in ("time", "arc_length"):
-        lines.append([f"shapes ({'t' if domain == 'time' else 's'})", "",
-                      *[str(min(by_key[method, domain, metric]["shapes"] for metric in SYNCHRONY)) for method in methods]])
+        counts = [min(by_key[method, domain, metric]["shapes"] for metric in SYNCHRONY) for method in methods]
+        lines.append([f"shapes ({'t' if domain == 'time' else 's'})", "", *[str(count) for count in counts]])
     return markdown_table(["metric", "domain", *[_name(method) for method in methods]], lines)
 
 
@@ -535,8 +535,8 @@ def _fidelity(values, t2_groups: set | None = None) -> str:
         ratios = t3_ratios(rows)
         if ratios:
             lines.append(
-                f"**{experiment}, the paper's reading: d_DTW over TIME/GMR's within a factor {T3_RATIO_FACTOR:g} of the "
-                f"paper's for {sum(r[3] for r in ratios)} of {len(ratios)} pipelines**: " + "; ".join(
+                f"**{experiment}, the paper's reading: d_DTW over TIME/GMR's within a factor {T3_RATIO_FACTOR:g} of "
+                f"the paper's for {sum(r[3] for r in ratios)} of {len(ratios)} pipelines**: " + "; ".join(
                     f"{label} {ours:.3g} (paper {paper:.3g}, x{ours / paper:.2f}){'' if within else ' ✗'}"
                     for label, ours, paper, within in ratios) + ".")
         lines.append("")
