@@ -21,7 +21,10 @@ from test_rosbag import _header, _messages, _recording, _store, write_bag
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 BLOCKS = re.findall(r"```(\w+)\n(.*?)```", README, flags=re.S)
-PYTHON = [code for kind, code in BLOCKS if kind == "python"]
+#: Python blocks that are sketches around a user's own robot or policy (``robot``, ``policy``), not runnable alone;
+#: every other block runs here.
+SKETCHES = ("PhasePolicy(policy", "for t, x in robot:")
+PYTHON = [code for kind, code in BLOCKS if kind == "python" and not any(marker in code for marker in SKETCHES)]
 
 
 def _block(marker: str) -> str:
