@@ -39,3 +39,17 @@ def test_a_header_with_spaces_is_read_by_its_names(tmp_path):
     np.testing.assert_allclose(demo.t, [0.0, 0.1, 0.2], rtol=0, atol=1e-15)
     with pytest.raises(DemoError, match=r"spaced\.csv: no column\(s\) \['w'\]; its columns: t, x, y, z$"):
         load_recordings(tmp_path, columns=["w"])
+
+
+def test_lfd_export_names_the_empty_file_and_exits_2(tmp_path, capsys):
+    from lfd.cli import export_main
+
+    folder = tmp_path / "skill"
+    folder.mkdir()
+    (folder / "empty.csv").write_text("t,x,y\n")
+    with pytest.raises(SystemExit) as exit_:
+        export_main(["recordings", str(folder), str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and err.count("\n") == 1
+    assert err.startswith(f"lfd-export: recording {folder / 'empty.csv'}: no rows")
+    assert not (tmp_path / "out").exists()
