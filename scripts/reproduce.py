@@ -71,7 +71,7 @@ end of this report):
 
 def run(out: Path, experiments: list[str], command: str) -> dict:
     """Run the sweeps of ``experiments`` into ``out``; their wall times, saved as ``out/wall_times.json``."""
-    from lfd.cli import main as lfd
+    from lfd.cli import run as lfd  # in this process: the launcher's workers serve every sweep
 
     walls = {}
     load_start = os.getloadavg()[0]
@@ -80,11 +80,9 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
         began = time.perf_counter()
         for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
             sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / folder}"]
-            try:
-                lfd()
-            except SystemExit as exit_:
-                if exit_.code not in (0, None):
-                    print(f"reproduce: experiment {experiment} ({folder}) stopped: {exit_.code}", file=sys.stderr)
+            code = lfd()
+            if code:
+                print(f"reproduce: experiment {experiment} ({folder}) stopped: {code}", file=sys.stderr)
         walls[experiment] = time.perf_counter() - began
         print(f"reproduce: {experiment} took {walls[experiment]:.0f} s", flush=True)
     timing = {"command": command, "walls": walls, "total": time.perf_counter() - start, "cores": os.cpu_count(),
