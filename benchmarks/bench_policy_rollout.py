@@ -33,7 +33,7 @@ DATA = {"n_sets": 1, "n_demos": 6, "path": "letter_s", "n_samples": 2000, "noise
 DELTA = 0.004  # m, the SS step
 
 
-def run(seeds, steps: int, fps: int, tolerance: float, threads: int) -> list[dict]:
+def run(seeds, steps: int, fps: int, tolerance: float, threads: int, out: Path) -> list[dict]:
     import pandas as pd
 
     from lfd.align import GMR
@@ -49,7 +49,7 @@ def run(seeds, steps: int, fps: int, tolerance: float, threads: int) -> list[dic
         for phase in ("arc_length", "time"):
             stage = PolicyRollout(phase=phase, fps=fps, steps=steps, seed=seed, tolerance=tolerance, threads=threads)
             rows.append(stage(alignment, demos))
-            pd.DataFrame(rows).to_csv(DOCS / "policy.csv", index=False)  # kept as it grows
+            pd.DataFrame(rows).to_csv(out, index=False)  # kept as it grows
             print({key: rows[-1][key] for key in ("policy_seed", "policy_phase", "policy_hausdorff_truth",
                                                    "policy_success")}, flush=True)
     return rows
@@ -76,7 +76,7 @@ def render(table) -> str:
     lines = [
         "# Does the phase variable make a skill easier to imitate?",
         "",
-        "Written by `benchmarks/bench_policy_rollout.py` from `docs/policy.csv` (the same stage as "
+        "Written by `benchmarks/bench_policy_rollout.py` from its rows, `docs/policy.csv` (the same stage as "
         "`lfd -m experiment=policy`). Stock LeRobot ACT trained on synthetic co-manipulation demos (6 demos of a known "
         f"path, `{DATA['path']}`, pauses, speed changes, 1 mm noise; SS at {DELTA} m; {int(first['policy_steps'])} "
         "training steps), the two arms on the same frames (each demo's own timing) and differing only in "
@@ -120,12 +120,13 @@ def main() -> None:
     parser.add_argument("--fps", type=int, default=30)
     parser.add_argument("--tolerance", type=float, default=0.01, help="success radius around the goal, m")
     parser.add_argument("--threads", type=int, default=1, help="torch CPU threads (the machine is shared)")
+    parser.add_argument("--rows", type=Path, default=DOCS / "policy.csv", help="where the rows go (a CSV)")
     parser.add_argument("--render", type=Path, help="only write docs/policy.md from these rows (a CSV)")
     args = parser.parse_args()
     if args.render is not None:
         table = pd.read_csv(args.render)
     else:
-        table = pd.DataFrame(run(args.seeds, args.steps, args.fps, args.tolerance, args.threads))
+        table = pd.DataFrame(run(args.seeds, args.steps, args.fps, args.tolerance, args.threads, args.rows))
     (DOCS / "policy.md").write_text(render(table))
     print((DOCS / "policy.md").read_text())
 
