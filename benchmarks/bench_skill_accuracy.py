@@ -21,6 +21,12 @@ methods the recordings. Metrics, each barycenter against the true path:
 - ``truth_dtw``: root-mean DTW cost (m): ``sqrt(dtw_score(b, p) / 150)``, both at 150 points uniform in arc length;
 - ``start_error``, ``goal_error``: distance (m) of the barycenter's first and last point to the path's.
 
+The methods (:func:`_methods`): SS/EUC (each demo resampled to 150 points uniform in its own arc length, then the
+pointwise mean: "SS + resample to a common arc length + mean"), SS/DBA, SS/sDTW (gamma = delta^2), SS/DTW-GI, GMR
+in the paper's settings on arc length and on time, GMR with 15 components, GMR ``auto`` (BIC, the demos' mean start
+and goal kept), DTAN in the paper's settings (10 epochs here: its MSE-to-input loss keeps the warps at the identity),
+and TIME/EUC.
+
 The ``noise floor`` row is the true path plus the demos' own noise, averaged over the D demos: at 150 points
 uniform in true arc length, each demo's noise at its sample nearest that arc length (perfect registration, no
 smoothing). Rows (one per case and method) go to ``--rows`` (CSV); the tables, the spread over seeds and the
