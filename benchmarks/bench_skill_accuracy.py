@@ -105,7 +105,7 @@ def _methods(delta: float) -> dict[str, tuple[str, object]]:
     return {
         "SS/EUC": ("ss", Euclidean(n_points=N_POINTS)),                             # align=euclidean
         "SS/DBA": ("ss", DBA(n_points=N_POINTS)),                                   # align=dba
-        "SS/sDTW": ("ss", SoftDTW(gamma=delta**2, n_points=N_POINTS)),              # align=softdtw_skill (gamma delta^2)
+        "SS/sDTW": ("ss", SoftDTW(gamma=delta**2, n_points=N_POINTS)),              # align=softdtw_skill
         "SS/DTW-GI": ("ss", DTWGI(n_points=N_POINTS)),                              # align=dtwgi
         "SS/GMR (paper)": ("ss", GMR(phase="arc_length", **PAPER)),                 # pipeline=ss_gmr's align
         "SS/GMR (K=15)": ("ss", GMR(phase="arc_length", n_components=15, keep_endpoints=False)),

@@ -12,8 +12,10 @@ mean of ``x`` at ``n_points`` phases in [0, 1], and its conditional covariance c
   upper bound there: on a closed loop it keeps few, and the curve cuts the loop's corners (issue 20).
 
 ``keep_endpoints=True`` moves the regression onto the demonstrations' mean start and mean goal, as movement-primitive
-users expect: ``mean(p) + (1 - p) (start - mean(0)) + p (goal - mean(1))`` (GMR alone keeps neither). The phase decides the method: normalized time (TIME/GMR), normalized arc
-length (SS/GMR), or a DTW path onto a reference demo (DTW/GMR), in one of two constructions:
+users expect: ``mean(p) + (1 - p) (start - mean(0)) + p (goal - mean(1))`` (GMR alone keeps neither).
+
+The phase decides the method: normalized time (TIME/GMR), normalized arc length (SS/GMR), or a DTW path onto a
+reference demo (DTW/GMR), in one of two constructions:
 
 - ``"dtw"``, the authors' dtw_gmr.py: ``path = dtw_path(demo, reference)``; every pair ``(i, j)`` of the path gives
   one row ``[u, demo[i]]``, with ``u = linspace(0, 1, len(path))`` along that demo's path. Repeated demo samples

@@ -585,7 +585,7 @@ def _aligner(method: str, parser: argparse.ArgumentParser, delta: float | None =
 
     if method == DEFAULT_BARYCENTER:  # soft-DTW on 150 points, gamma = delta^2 of the spatial sampling
         if delta is None:
-            parser.error("--barycenter alone (the default skill: soft-DTW on the SS samples, gamma = delta^2) needs --ss")
+            parser.error("--barycenter alone (the default skill: soft-DTW on SS samples, gamma = delta^2) needs --ss")
         return align.SoftDTW(gamma=delta**2, n_points=150)
 
     available = {

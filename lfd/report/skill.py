@@ -114,7 +114,8 @@ def render(rows: pd.DataFrame, command: str = "", wall_seconds: float | None = N
         + ", ".join(f"{method} {value:.2f}" for method, value in ratios.max(axis=1).sort_values().items()) + ".",
         "",
         "| family | best method | best d_H | default d_H | default / best | noise floor | default / floor | "
-        f"default <= {BEST_FACTOR}x best | default <= {FLOOR_FACTOR:g}x floor | any method <= {FLOOR_FACTOR:g}x floor |",
+        f"default <= {BEST_FACTOR}x best | default <= {FLOOR_FACTOR:g}x floor | "
+        f"any method <= {FLOOR_FACTOR:g}x floor |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for row in checks.itertuples():
