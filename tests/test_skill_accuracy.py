@@ -133,3 +133,10 @@ def test_lfd_export_barycenter_alone_is_the_default_skill():
     assert (aligner.gamma, aligner.n_points) == (pytest.approx(0.005**2), 150)
     with pytest.raises(SystemExit):
         _aligner(DEFAULT_BARYCENTER, parser, None)  # no SS step: refused, naming --ss
+
+
+def test_docs_table_is_the_report_of_its_rows():
+    """docs/skill_accuracy.md below its header line is lfd.report.skill.render of docs/skill_accuracy.csv."""
+    page = render(pd.read_csv(DOCS / "skill_accuracy.csv"))
+    written = (DOCS / "skill_accuracy.md").read_text()
+    assert written[written.index("## The default"):] == page[page.index("## The default"):]
