@@ -1,6 +1,6 @@
 """Cold start: each method's first call in a fresh process against its warm call there, and ``import lfd``.
 
-    python benchmarks/bench_cold_start.py [--repeats 3] [--out table.md]
+    python benchmarks/bench_cold_start.py [--repeats 3] [--out table.md] [--sweeps]
 
 Run it after set-up (``scripts/setup.sh`` warms numba's cache of lfd's kernels: ``python -m lfd.warm``). For each
 method a fresh ``python`` process imports lfd, loads LASA Angle and samples it spatially at delta 0.02 (7 demos of
@@ -79,6 +79,38 @@ print(json.dumps(row))
 """
 
 
+SWEEPS = r"""
+import json, os, sys, time, psutil
+from lfd.cli import run
+out, rows = sys.argv[1], []
+for index in range(2):
+    sys.argv = ["lfd", "-m", "experiment=quick", "dataset.shapes=[Angle]", "align=euclidean,dba", "resample=time,ss",
+                "runner.progress=false", f"hydra.sweep.dir={out}/sweep{index}"]
+    start = time.perf_counter()
+    code = run()
+    rows.append({"code": code, "wall": time.perf_counter() - start,
+                 "workers": sorted(child.pid for child in psutil.Process().children(recursive=True))})
+print(json.dumps(rows))
+"""
+
+
+def _sweeps() -> str:
+    """Two 4-job sweeps in one process (as scripts/reproduce.py runs its experiments): their workers and wall times."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as out:
+        done = subprocess.run([sys.executable, "-c", SWEEPS, out], capture_output=True, text=True, cwd=ROOT,
+                              env={**os.environ, "HF_HUB_OFFLINE": "1"}, timeout=900)
+    if done.returncode != 0:
+        raise RuntimeError(f"bench_cold_start: sweeps: {done.stderr[-2000:]}")
+    first, second = json.loads(done.stdout.strip().splitlines()[-1])
+    same = "the same" if first["workers"] == second["workers"] else "**other**"
+    return (f"Two 4-job sweeps in one process (`lfd.cli.run`, as `scripts/reproduce.py` runs its experiments): "
+            f"{same} worker processes ran both ({first['workers']} then {second['workers']}); the first sweep took "
+            f"{first['wall']:.1f} s of wall time, the second {second['wall']:.1f} s (exit codes {first['code']}, "
+            f"{second['code']}).")
+
+
 def _child(method: list[str] | None) -> dict:
     done = subprocess.run([sys.executable, "-c", CHILD, json.dumps(method)], capture_output=True, text=True, cwd=ROOT,
                           env={**os.environ, "HF_HUB_OFFLINE": "1"}, timeout=900)
@@ -106,6 +138,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="fresh processes per row")
     parser.add_argument("--out", help="also write the table to this file")
+    parser.add_argument("--sweeps", action="store_true", help="also time two sweeps in one process (worker reuse)")
     arguments = parser.parse_args()
 
     warm = subprocess.run([sys.executable, "-m", "lfd.warm", "--if-needed"], cwd=ROOT, capture_output=True, text=True)
@@ -141,6 +174,8 @@ def main() -> None:
         f"s CPU). {arguments.repeats} fresh processes each, median [range]; load average "
         f"{os.getloadavg()[0]:.1f} at the end.",
     ]
+    if arguments.sweeps:
+        lines += ["", _sweeps()]
     if len(stamps) > 1:
         lines.append("\n**lfd's kernel sources changed during the run** (the cache was rebuilt): rerun on a quiet tree.")
     table = "\n".join(lines)

@@ -260,3 +260,23 @@ def test_warm_up_compiles_every_kernel_with_the_signatures_runs_use():
     """, None)
     assert run["kernels"] >= 30
     assert run == {"kernels": run["kernels"], "run": [], "left": [], "warm-up": []}
+
+
+def test_sweeps_run_in_one_process_share_their_workers(tmp_path):
+    """``lfd.cli.run`` (scripts/reproduce.py's way) returns each sweep's exit code, and the launcher's worker processes
+    of the first sweep run the second one too."""
+    rows, _ = _python(f"""
+        import json, sys, psutil
+        from lfd.cli import run
+        rows = []
+        for index in range(2):
+            sys.argv = ["lfd", "-m", "dataset.shapes=[Angle]", "align=euclidean", "resample=time,ss",
+                        "runner.progress=false", "runner.threads=1", "hydra.sweep.dir={tmp_path}/sweep" + str(index)]
+            code = run()
+            rows.append({{"code": code, "workers": sorted(p.pid for p in psutil.Process().children(recursive=True))}})
+        print(json.dumps(rows))
+    """, None)
+    assert [row["code"] for row in rows] == [0, 0]
+    assert rows[0]["workers"] and rows[1]["workers"] == rows[0]["workers"]
+    for index in range(2):
+        assert sorted(path.name for path in (tmp_path / f"sweep{index}").iterdir() if path.is_dir()) == ["0", "1"]
