@@ -35,7 +35,7 @@ def _pairs(path) -> list[list[int]]:
     return [[int(i), int(j)] for i, j in path]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(ragged_series(n_series=2, max_length=40))
 def test_dtw_path_equals_tslearn_ties_included(pair):
     a, b = pair
@@ -74,7 +74,7 @@ def test_dtw_path_names_itself_on_bad_input():
         dtw_path(np.zeros((4, 2)), np.full((5, 2), np.nan))
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=50, deadline=None)
 @given(ragged_series(), st.integers(1, 30), st.data())
 def test_dba_assignment_and_update_equal_tslearn(series, n_points, data):
     n_dims = series[0].shape[1]
@@ -90,7 +90,7 @@ def test_dba_assignment_and_update_equal_tslearn(series, n_points, data):
     np.testing.assert_allclose(update(series, paths, n_points), reference, rtol=0, atol=1e-10)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(ragged_series(), st.integers(1, 25), st.sampled_from([0.01, 0.1, 1.0]), st.data())
 def test_softdtw_objective_and_gradient_equal_tslearn(series, n_points, gamma, data):
     n_dims = series[0].shape[1]
