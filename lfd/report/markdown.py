@@ -345,8 +345,8 @@ def _t3(part, saver, root, truth: bool = False) -> str:
     reference, what = OWN
     if len(values) and (values["metric"] == f"hausdorff_{reference}").any():
         text += [f"**The paper's reading** (not a fair comparison, no verdict): against {what}. d_DTW, a sum over "
-                 "the DTW path, then shrinks with the number of samples each pipeline kept (about 10^4 recorded "
-                 "against about 150), which is the pattern of the paper's Table III.\n",
+                 "the DTW path, then shrinks with the number of samples each pipeline kept (thousands recorded against "
+                 "tens to hundreds after SS: the table below), which is the pattern of the paper's Table III.\n",
                  _t3_table(values, labels, reference, with_paper=not truth), ""]
         if not truth:
             ratios = t3_ratios(t3_comparison(values, labels, [reference]))
@@ -511,8 +511,8 @@ def _fidelity(values, t2_groups: set | None = None) -> str:
             cv = l2_spread(complete_l2, sorted({row["method"] for row in complete_l2}))
             lines.append(
                 "l2: its scale is unresolved (the paper does not say how l2 was normalized; mean over the paper's "
-                f"as a ratio: {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} cells). Its spread is "
-                "comparable: coefficient of variation (std / mean, averaged over the methods) "
+                f"as a ratio: {min(ratios):.3f} to {max(ratios):.3f} over {len(ratios)} cells). Its spread can be read: "
+                "coefficient of variation (std / mean over the (shape, demo) values, averaged over the methods) "
                 + ", ".join(f"{'t' if domain == 'time' else 's'} {ours:.2f} (paper {paper:.2f})"
                             for domain, (ours, paper) in cv.items()) + ".")
         lines.append("")
