@@ -48,7 +48,7 @@ __all__ = ["PoseStream", "SpatialStream"]
 _FLOAT64 = np.dtype(np.float64)
 # What a step returns besides a count of outputs (>= 0): the first bad sample's problem (its index in the chunk is
 # written to the state's _BAD slot), or that the output buffer needs more rows (how many: the _ROOM slot).
-_BAD_TIME, _BAD_VALUE, _NOT_AFTER, _NOT_UNIT, _NEED_ROOM = -1, -2, -3, -4, -5
+_BAD_TIME, _BAD_VALUE, _NOT_AFTER, _NOT_UNIT, _NEED_ROOM, _OTHER_SHAPE = -1, -2, -3, -4, -5, -6
 _PROBLEMS = {
     _BAD_TIME: "its time is NaN or infinite",
     _BAD_VALUE: "a value is NaN or infinite",
@@ -200,8 +200,8 @@ def _push_one(buffer, t, x):  # pragma: no cover - compiled
     returns."""
     n_dims = x.shape[0]
     state = buffer[: _HEADER + 2 * n_dims]
-    if n_dims != int(state[_N_DIMS]):  # pragma: no cover - SpatialStream.push checks the shape first
-        return _BAD_VALUE
+    if n_dims != int(state[_N_DIMS]):  # SpatialStream.push raises the shape error
+        return _OTHER_SHAPE
     rows = int(state[_ROWS])
     out_ts = buffer[_HEADER + 2 * n_dims : _HEADER + 2 * n_dims + 2 * rows]
     out_x = buffer[_HEADER + 2 * n_dims + 2 * rows :].reshape((rows, n_dims))
@@ -316,15 +316,15 @@ class SpatialStream:
             A sample that is NaN or infinite or not later than the last accepted one, naming its index in the
             stream; nothing changes (a chunk is refused whole).
         """
-        if type(x) is np.ndarray and x.dtype is _FLOAT64 and x.shape == self._shape:  # numba's entry trusts the dtype
-            count = self._one(self._buffer, t, x)
+        if type(x) is np.ndarray and x.dtype is _FLOAT64 and x.ndim == 1:  # numba's entry trusts dtype and ndim
+            count = self._one(self._buffer, t, x)  # (and checks the length)
             if count == 0:
                 return self._empty
             if count > 0:
                 rows = self._rows
                 return SpatialSamples(self._out_ts[:count].copy(), self._out_x[:count].copy(),
                                       self._out_ts[rows : rows + count].copy(), self.delta)
-            if count != _NEED_ROOM:
+            if count not in (_NEED_ROOM, _OTHER_SHAPE):
                 raise _refusal(self.label, int(self._state[_SEEN]) - 1, count, t)
         return self._push_chunk(*self._arrays(t, x))
 
