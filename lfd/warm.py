@@ -194,10 +194,15 @@ def warm(verbose: bool = False) -> list[str]:
 
 
 def _marker():
-    """The file that says the cache holds every kernel of these sources (:func:`lfd._cache.sources_stamp`)."""
+    """The file that says the cache holds every kernel of these sources (:func:`lfd._cache.sources_stamp`), as
+    this warm-up compiles them (its own source is in the name too)."""
+    import hashlib
+    from pathlib import Path
+
     from lfd._cache import cache_folder, sources_stamp
 
-    return cache_folder() / f"warm-{sources_stamp()[:16]}"
+    digest = hashlib.sha256(sources_stamp().encode() + Path(__file__).read_bytes()).hexdigest()
+    return cache_folder() / f"warm-{digest[:16]}"
 
 
 def main(argv: list[str] | None = None) -> int:
