@@ -177,7 +177,8 @@ def main() -> None:
     if arguments.sweeps:
         lines += ["", _sweeps()]
     if len(stamps) > 1:
-        lines.append("\n**lfd's kernel sources changed during the run** (the cache was rebuilt): rerun on a quiet tree.")
+        lines.append("\n**lfd's kernel sources changed during the run** (the cache was rebuilt): rerun on a quiet "
+                     "tree.")
     table = "\n".join(lines)
     print(table)
     if arguments.out:

@@ -129,7 +129,8 @@ def test_cache_lives_in_a_folder_per_lfd_and_numba_version(tmp_path):
     assert [path.name for path in cache.iterdir()] == [folder.name]
     assert {path.name.split("-")[0] for path in _index_files(folder)} == {"demos._all_good", "demos.first_problems"}
     assert _python(VALIDATE, cache)[0] == {"hits": 1, "misses": 0}
-    # another lfd version reads another folder (the name above); an index that another numba wrote is never read: its first pickle is numba's version
+    # another lfd version reads another folder (the name above); an index that another numba wrote is never read
+    # (its first pickle is numba's version)
     for index in _index_files(folder):
         with open(index, "rb") as handle:
             assert pickle.load(handle) == numba.__version__
