@@ -57,7 +57,8 @@ end of this report):
   barycenter scored against the same sets (`same reference`: the recordings as loaded, and their SS samples at 5 mm,
   gamma = delta * 1e-2), the fair comparison that carries the verdicts; and the paper's (`paper`, reference `own`):
   each pipeline against its own processed set (the recordings for TIME/GMR, the DTW-aligned set for DTW/GMR, the SS
-  samples for SS/GMR, the 150 smoothed points for SS/DTAN). d_DTW in root form (tslearn's) and squared.
+  samples for SS/GMR, the DTAN-warped demos for SS/DTAN: the black curves of the paper's Fig. 8 in the authors'
+  scripts; with their loss these are the 150 smoothed points to ~1e-5 m). d_DTW in root form (tslearn's) and squared.
 - **F7b**: d_H against the recordings, d_DTW also against each pipeline's own SS samples; the premise (delta*
   below the fixed 5 mm), the lower d_H and the higher d_DTW are tested one by one, demo by demo.
 - **F6b**: the gain of the best G above 5 over G = 5 with a paired t-test over the demos; "minimal" is lfd's

@@ -134,12 +134,17 @@ def test_the_own_reference_is_the_set_each_pipeline_built_its_barycenter_from(ar
     per_demo = json.loads(row["per_demo"])
     assert per_demo["dtw_own"] == pytest.approx([tslearn_dtw(dtw_gmr.barycenter, d.x) for d in own])
     assert per_demo["hausdorff_own"] == pytest.approx([_hausdorff(dtw_gmr.barycenter, d.x) for d in own])
-    # SS/DTAN: the curves DTAN prepared (here 64 points uniform in arc length)
+    # SS/DTAN: the demos as DTAN warped them (here 64 points), whose mean is the barycenter
     sampled = SpatialResample(0.02)(arcs)
     dtan = DTAN(n_points=64, epochs=1, progress=False).fit(sampled)
-    own = processed_set(dtan, sampled)
-    assert [d.n_samples for d in own] == [64] * 3
-    np.testing.assert_array_equal(np.stack([d.x for d in own]), dtan.learned["prepared"])
+    own = np.stack([d.x for d in processed_set(dtan, sampled)])
+    assert own.shape == (3, 64, arcs[0].x.shape[1])
+    np.testing.assert_allclose(own.mean(axis=0), dtan.barycenter, rtol=0, atol=1e-12)
+    prepared = dtan.learned["prepared"]  # the warped curves are the prepared ones read at the learned warps
+    for curve, source, warp in zip(own, prepared, dtan.learned["warps"], strict=True):
+        grid = np.linspace(0.0, 1.0, len(source))
+        expected = np.stack([np.interp(warp, grid, source[:, k]) for k in range(source.shape[1])], axis=1)
+        np.testing.assert_allclose(curve, expected, rtol=0, atol=1e-12)
     with pytest.raises(ValueError, match="'own' reference set needs the alignment"):
         stage.reference_sets(arcs)
 

@@ -30,12 +30,18 @@ REFERENCES = ("recordings", "ss", "own")
 def processed_set(alignment, demos: DemoSet) -> DemoSet:
     """The set a pipeline built its barycenter from: the reference of the paper's reading of Table III (``own``).
 
-    - an aligner that prepared its inputs on a grid (DTAN: ``learned["prepared"]``, e.g. the 150 Bernstein-smoothed
-      points of SS/DTAN): those curves;
+    - DTAN (SS/DTAN): the warped demos, ``alignment.aligned``, whose mean is the barycenter (the authors'
+      ss_dtan.py plots ``aligned_trajectories``, the net's output, as the black "aligned demonstrated trajectories"
+      of the paper's Fig. 8e, as dtw_gmr.py plots the DTW-carried demos; with the script's loss, MSE to the input,
+      the warps stay at the identity and these are the 150 Bernstein-smoothed points to ~1e-5 m);
     - GMR with a DTW phase (DTW/GMR): each demo carried by its DTW path onto the reference demo, as the GMM saw it
       (phase ``"dtw"``: the demo's sample at every step of the path, one row per path pair; ``"dtw_average"``: the
       mean of the samples matched to each reference sample);
     - otherwise the demos as the aligner saw them (the recordings for TIME/GMR, the SS samples for SS/GMR).
+
+    These are the black curves of the paper's Fig. 8 ("the aligned demonstrated trajectories", Sec. IV-C) in the
+    authors' time_gmr.py, dtw_gmr.py, ss_gmr.py and ss_dtan.py; the scripts compute no metric, so that d_H and d_DTW
+    were scored against these curves is the reading that fits Table III's pattern, not a line of their code.
 
     Parameters
     ----------
@@ -52,8 +58,8 @@ def processed_set(alignment, demos: DemoSet) -> DemoSet:
     from lfd.align._grid import warp_onto
 
     learned = alignment.learned
-    if learned.get("prepared") is not None:
-        curves = list(np.asarray(learned["prepared"], dtype=np.float64))
+    if alignment.method == "dtan":
+        curves = list(alignment.aligned)
     elif learned.get("paths") is not None and learned.get("phase") in ("dtw", "dtw_average"):
         paths = [np.asarray(path, dtype=np.intp) for path in learned["paths"]]  # pairs (reference index, demo index)
         if learned["phase"] == "dtw":

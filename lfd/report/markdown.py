@@ -51,7 +51,7 @@ SYNCHRONY = ["rho", "entropy", "sncsd", "l2"]
 REFERENCES = {"recordings": "the recordings as loaded", "ss": "their spatial samples (the same for every pipeline)"}
 #: The paper's reading of Table III: each pipeline against its own processed set (lfd.pipeline.measure.processed_set).
 OWN = ("own", "each pipeline's own processed set (the paper's reading: the recordings for TIME/GMR, the DTW-aligned "
-              "set for DTW/GMR, the SS samples for SS/GMR, the 150 smoothed points for SS/DTAN)")
+              "set for DTW/GMR, the SS samples for SS/GMR, the DTAN-warped demos for SS/DTAN)")
 GEOMETRY = ["hausdorff_recordings", "dtw_recordings"]
 TRUTH = ["hausdorff_truth", "dtw_truth"]
 
