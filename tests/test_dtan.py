@@ -179,3 +179,35 @@ def test_cuda_without_cuda_is_refused():
         DTAN(device="cuda").fit(DemoSet.from_arrays(warped_demos(3), name="warped"))
     alignment = DTAN(device="auto", epochs=2).fit(DemoSet.from_arrays(warped_demos(3), name="warped"))
     assert np.isfinite(alignment.barycenter).all()
+
+
+def test_the_training_optimizer_is_torchs_fused_adam_bit_for_bit():
+    """Oracle: ``torch.optim.Adam(lr, fused=True)`` stepping a copy of the same net on the same losses."""
+    from lfd.align.dtan.train import _FusedAdam
+
+    torch.manual_seed(3)
+    ours = DTANNet(2, 64, 8, True, 1)
+    theirs = DTANNet(2, 64, 8, True, 1)
+    theirs.load_state_dict(ours.state_dict())
+    inputs = torch.randn(4, 2, 64, generator=torch.Generator().manual_seed(4))
+    optimizers = [_FusedAdam(list(ours.parameters()), lr=1e-3), torch.optim.Adam(theirs.parameters(), lr=1e-3, fused=True)]
+    for _ in range(5):
+        for net, optimizer in zip((ours, theirs), optimizers, strict=True):
+            optimizer.zero_grad()
+            aligned, _, thetas = net(inputs)
+            (aligned.var(dim=0).mean() + (thetas**2).mean()).backward()
+            optimizer.step()
+    for mine, reference in zip(ours.parameters(), theirs.parameters(), strict=True):
+        assert torch.equal(mine, reference)
+
+
+def test_training_restores_the_callers_determinism_setting():
+    """The switch set for training is the caller's again afterwards, warn-only mode included (torch's own getters)."""
+    signals = warped_demos(3)
+    before = (torch.are_deterministic_algorithms_enabled(), torch.is_deterministic_algorithms_warn_only_enabled())
+    torch.use_deterministic_algorithms(True, warn_only=True)
+    try:
+        train_dtan(signals, epochs=1, device="cpu")
+        assert torch.are_deterministic_algorithms_enabled() and torch.is_deterministic_algorithms_warn_only_enabled()
+    finally:
+        torch.use_deterministic_algorithms(before[0], warn_only=before[1])

@@ -28,6 +28,40 @@ __all__ = ["LOSSES", "DTANTraining", "resolve_device", "train_dtan"]
 LOSSES = ("variance", "mse_input")
 
 
+class _FusedAdam:
+    """``torch.optim.Adam(params, lr, fused=True)`` with its defaults, through torch's functional ``adam``.
+
+    The same kernel and the same state (a float32 step on the parameter's device, zero moments), so the same bits
+    (tested against the class). The class itself imports ``torch._dynamo`` (about 850 modules, 1.3 s of CPU) on its
+    first ``add_param_group``, ``zero_grad`` and ``step`` in every process, which made DTAN the one method whose
+    first call cost far more than its warm call; the functional path does not.
+    """
+
+    def __init__(self, params: list[torch.nn.Parameter], lr: float) -> None:
+        self.params = [p for p in params if p.requires_grad]
+        self.lr = lr
+        self.state: dict[int, tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = {}
+
+    def zero_grad(self) -> None:
+        for p in self.params:
+            p.grad = None
+
+    @torch.no_grad()
+    def step(self) -> None:
+        from torch.optim.adam import adam
+
+        live = [p for p in self.params if p.grad is not None]
+        for p in live:
+            if id(p) not in self.state:
+                zeros = torch.zeros((), dtype=torch.float32, device=p.device)
+                self.state[id(p)] = (zeros, torch.zeros_like(p), torch.zeros_like(p))
+        steps, first, second = zip(*(self.state[id(p)] for p in live)) if live else ((), (), ())
+        adam(
+            live, [p.grad for p in live], list(first), list(second), [], list(steps), fused=True,
+            amsgrad=False, beta1=0.9, beta2=0.999, lr=self.lr, weight_decay=0.0, eps=1e-8, maximize=False,
+        )
+
+
 def resolve_device(device: str | torch.device) -> torch.device:
     """``"cpu"``, ``"cuda"`` (or ``"cuda:N"``), or ``"auto"`` (cuda when available) as a torch device.
 
@@ -138,11 +172,13 @@ def train_dtan(
         raise ValueError(f"dtan: needs epochs >= 0 and lr > 0, got epochs={epochs}, lr={lr}")
     target = resolve_device(device)
 
-    deterministic = torch.are_deterministic_algorithms_enabled()
+    deterministic = (torch.are_deterministic_algorithms_enabled(), torch.is_deterministic_algorithms_warn_only_enabled())
     threads = torch.get_num_threads()
     if target.type == "cpu":
         # Deterministic kernels, and one thread: the tensors are small, so threads only add overhead and contention.
-        torch.use_deterministic_algorithms(True)
+        # torch's own switch, less its update of the inductor config: torch.use_deterministic_algorithms imports
+        # torch._inductor and torch._dynamo (1.3 s of CPU in every process), which lfd never uses
+        torch._C._set_deterministic_algorithms(True, warn_only=False)
         torch.set_num_threads(1)
     # On the CPU the native convolutions beat oneDNN's on tensors this small (fixed per-call costs dominate).
     convolutions = torch.backends.mkldnn.flags(
@@ -158,10 +194,10 @@ def train_dtan(
             scale = signals.std(axis=(0, 1))
             standard = (signals - signals.mean(axis=(0, 1))) / np.where(scale > 0, scale, 1.0)
             inputs = torch.as_tensor(standard.transpose(0, 2, 1), dtype=torch.float32, device=target).contiguous()
-            optimizer = torch.optim.Adam(net.parameters(), lr=lr, fused=True)
+            optimizer = _FusedAdam(list(net.parameters()), lr=lr)
             history = np.empty(epochs)
             for epoch in tqdm(range(epochs), desc="dtan", disable=not progress, leave=False):
-                optimizer.zero_grad(set_to_none=True)
+                optimizer.zero_grad()
                 aligned, _, thetas = net(inputs)
                 if loss == "variance":
                     data = aligned.var(dim=0, unbiased=False).mean()
@@ -179,7 +215,7 @@ def train_dtan(
                 original = torch.as_tensor(signals.transpose(0, 2, 1), dtype=torch.float64, device=target)
                 warped = resample(original, positions64)
     finally:
-        torch.use_deterministic_algorithms(deterministic)
+        torch._C._set_deterministic_algorithms(deterministic[0], warn_only=deterministic[1])
         torch.set_num_threads(threads)
     return DTANTraining(
         aligned=warped.cpu().numpy().transpose(0, 2, 1).copy(),
