@@ -66,9 +66,12 @@ def test_experiment_sweeps_name_existing_choices():
     for experiment in _options("experiment"):
         config = _compose([f"experiment={experiment}"])
         assert config.experiment_id == experiment
-        for key, values in (config.hydra.sweeper.params or {}).items():
-            for value in str(values).split(","):
-                _build_stages(_compose([f"experiment={experiment}", f"{key}={value}"]))
+        params = config.hydra.sweeper.params or {}
+        choices = {key: str(values).split(",") for key, values in params.items()}
+        for key, values in choices.items():
+            for value in values:  # a job of the sweep for each value: the other keys at their first value
+                job = [f"{other}={value if other == key else options[0]}" for other, options in choices.items()]
+                _build_stages(_compose([f"experiment={experiment}", *job]))
 
 
 def test_instantiate_refuses_targets_outside_the_allow_list():
