@@ -5,6 +5,12 @@ Re-parametrize demonstrations by arc length (:func:`spatial_sampling`), align th
 people use (:mod:`lfd.datasets`).
 """
 
+import os as _os
+import sys as _sys
+
+if _os.path.basename((getattr(_sys, "argv", None) or [""])[0]) == "lfd":  # the command, not a library import
+    import lfd._command_signals  # noqa: F401 - first: a signal while lfd loads gets the command's line and code
+
 __version__ = "0.1.0"
 
 from lfd._cache import install_numba_cache  # before any kernel is defined: where numba caches lfd's kernels

@@ -91,6 +91,27 @@ def test_a_signal_as_soon_as_lfd_handles_it_gives_its_line_and_code(tmp_path, si
     assert re.search(r"^lfd: interrupted", stderr, re.M) and "Traceback" not in stderr, stderr[-2000:]
 
 
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs /proc")
+@pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_signal_while_the_lfd_command_loads_numba_gives_its_line_and_code(tmp_path, signum):
+    """The installed ``lfd`` command, signalled as soon as it has a handler: before numba is mapped into the process
+    (its memory map, read just before the signal), so inside ``import lfd``, where a signal used to give a traceback
+    (SIGINT) or a silent exit (SIGTERM)."""
+    command = Path(sys.executable).with_name("lfd")
+    run = subprocess.Popen([str(command), "dataset.shapes=[Angle]", *FAST, f"hydra.run.dir={tmp_path / 'run'}"],
+                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while not _caught(run.pid) & (1 << (signal.SIGTERM - 1)) and run.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.001)
+    loaded = "numba" in Path(f"/proc/{run.pid}/maps").read_text()
+    run.send_signal(signum)
+    _, stderr = run.communicate(timeout=60)
+    assert not loaded, "the handler came only after numba had loaded"
+    assert run.returncode == 128 + signum, stderr[-2000:]
+    assert re.search(r"^lfd: interrupted", stderr, re.M) and "Traceback" not in stderr, stderr[-2000:]
+    assert not (tmp_path / "run").exists()
+
+
 def test_a_signal_after_the_run_ended_gives_the_runs_code_or_the_interrupt_code_never_a_bare_signal(tmp_path):
     run = subprocess.Popen([*LFD, "dataset.shapes=[Angle]", "align=euclidean", f"hydra.run.dir={tmp_path / 'run'}"],
                            cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
