@@ -29,6 +29,18 @@ runner:
   progress: true
 
 hydra:
+  help:   # lfd --help (Hydra's own options: lfd --hydra-help)
+    app_name: lfd
+    header: |-
+      lfd: learning from demonstration with arc-length spatial sampling. One pipeline, load -> resample -> align ->
+      metrics, over every group of a dataset, each stage chosen by group=option and set by key=value.
+        lfd                                          LASA, the default skill (docs/skill_accuracy.md)
+        lfd dataset=autolab resample=time align=dba  one group of each stage chosen
+        lfd -m experiment=t2                         a comparison of the paper, as a sweep
+        lfd-report FOLDER                            the report of a run or a sweep
+    footer: |-
+      Exit codes: 0 all groups succeeded, 1 some failed, 2 a wrong value or input (nothing was run), 3 a bug,
+      130 / 143 interrupted. Hydra's own options: lfd --hydra-help.
   job:
     chdir: false
   callbacks:

@@ -93,3 +93,11 @@ def test_cli_finds_conf_from_another_directory(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "experiment_id: t3" in done.stdout
     assert not any(tmp_path.iterdir()), "printing the config must not write anything"
+
+
+def test_lfd_help_opens_with_what_lfd_does_not_with_hydra():
+    done = subprocess.run([sys.executable, "-c", "from lfd.cli import main; main()", "--help"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("lfd: learning from demonstration"), done.stdout[:200]
+    assert "powered by Hydra" not in done.stdout and "Exit codes: 0 all groups succeeded" in done.stdout

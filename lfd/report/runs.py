@@ -10,6 +10,7 @@ read. A run folder of lfd (with ``groups/``) whose ``run.json`` is gone is named
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -293,9 +294,14 @@ def status_section(status: Completeness) -> str:
         return f"All {jobs} run(s) complete: every group of every job has its row; {status.failed_groups} failed.\n"
     counts = ", ".join(f"{status.count(state)} {state}" for state in ("complete", "incomplete", "missing", "refused")
                        if status.count(state))
+    advice = []
+    if any(run.state in ("incomplete", "missing") for run in status.runs):
+        advice.append("Finish the incomplete and missing runs with `resume=true` and the same overrides.")
+    if status.count("refused"):
+        advice.append("A refused run did no work: run the corrected command on its folder, without `resume`.")
     lines = [f"**Incomplete: {counts} (of {len(status.runs)} runs).** The tables below use only the rows that "
-             "finished; nothing is claimed about what is missing. Finish the runs with `resume=true` (see README, "
-             "\"When things go wrong\").", ""]
+             f"finished; nothing is claimed about what is missing. {' '.join(advice)} (README, \"When things go "
+             "wrong\").", ""]
     rows = []
     for run in status.runs:
         if run.state in ("complete", "unrecorded") and not run.failed:
@@ -303,7 +309,7 @@ def status_section(status: Completeness) -> str:
         groups = f"{len(run.done)} of {len(run.groups)}" if run.groups else ("-" if run.state == "missing" else "0")
         missing = ", ".join(run.missing[:12]) + (f" (+{len(run.missing) - 12})" if len(run.missing) > 12 else "")
         rows.append([run.run, run.state, run.overrides.replace("|", "/") or "-", groups, missing or "-",
-                     run.note.replace("|", "/")[:200] or "-"])
+                     textwrap.shorten(run.note.replace("|", "/"), 200, placeholder=" ...") or "-"])
     if rows:
         lines += [markdown_table(["run", "state", "overrides", "groups done", "missing groups", "note"], rows), ""]
     if status.problems:
