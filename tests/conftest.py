@@ -15,7 +15,7 @@ from hypothesis import settings  # noqa: E402
 
 # The suite's property tests are derandomized: the same examples on every machine, so a counterexample stored in one
 # machine's database cannot turn CI red. The randomized search is a separate run:
-# `HYPOTHESIS_PROFILE=explore .venv/bin/python -m pytest tests -k "property or hypothesis"` (README, Tests).
+# `HYPOTHESIS_PROFILE=explore bash scripts/test.sh` (README, Testing).
 settings.register_profile("ci", derandomize=True, database=None, print_blob=True)
 settings.register_profile("explore", derandomize=False, max_examples=500)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
