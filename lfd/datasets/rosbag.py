@@ -300,19 +300,20 @@ def _read_tf(reader, bag: Path, topic: str, frame: str, child_frame: str, stamps
         raise BagError(f"rosbag {bag}, topic '{topic}': every transform from '{frame}' to '{child_frame}' is static; "
                        "a demonstration needs a moving frame")
     clock_key = max(moving, key=lambda key: len(edges[key]))
-    zero = [f"{parent} -> {child}" for parent, child in moving if (_edge(edges[(parent, child)])[0] == 0).any()]
+    arrays = {(parent, child): _edge(edges[(parent, child)]) for parent, child, _ in chain}  # each edge once
+    zero = [f"{parent} -> {child}" for parent, child in moving if (arrays[(parent, child)][0] == 0).any()]
     source = "receive" if stamps_mode == "receive" or zero else "header"
     if zero and stamps_mode == "header":
         warnings.warn(f"rosbag {bag}, topic '{topic}': header stamps are zero on edge(s) {', '.join(zero)} of the "
                       f"chain {frame} -> {child_frame}; every edge of this bag's chain uses the bag's receive times",
                       stacklevel=3)
     column = 1 if source == "receive" else 0
-    header, received, _ = _edge(edges[clock_key])
-    stamps = received if source == "receive" else header
+    header, received, _ = arrays[clock_key]
+    stamps = arrays[clock_key][column]
     at = (stamps - stamps[0]) / 1e9  # seconds, exact before the float conversion
     rotation, translation = Rotation.identity(len(stamps)), np.zeros((len(stamps), 3))
     for parent, child, forward in chain:
-        times, values = _edge(edges[(parent, child)])[column], _edge(edges[(parent, child)])[2]
+        times, values = arrays[(parent, child)][column], arrays[(parent, child)][2]
         if (parent, child) == clock_key:
             step_t, step_r = values[:, :3], Rotation.from_quat(values[:, 3:])
         elif (parent, child) in static:
