@@ -65,12 +65,12 @@ _FIRST_ROOM = 64  # output rows a stream starts with (a chunk that needs more gr
 
 
 @numba.njit(cache=True, nogil=True)
-def _rows_needed(state, x, i, n_dims, step):  # pragma: no cover - compiled
-    """More than the outputs sample ``x[i]`` can give: outputs on a segment lie on it in order and at least
-    ``delta - tolerance`` apart (``step`` is half of delta, below it), plus a match and the held start."""
+def _rows_needed(a, b, step):  # pragma: no cover - compiled
+    """More than the outputs of segment ``a -> b`` (both (d,)) can give: outputs on a segment lie on it in order and
+    at least ``delta - tolerance`` apart (``step`` is half of delta, below it), plus a match and the held start."""
     length = 0.0
-    for m in range(n_dims):
-        diff = x[i, m] - state[_HEADER + m]
+    for m in range(a.shape[0]):
+        diff = b[m] - a[m]
         length += diff * diff
     return int(math.sqrt(length) / step) + 3
 
@@ -176,13 +176,9 @@ def _push_positions(state, t, x, out_ts, out_x):  # pragma: no cover - compiled
     half_step = 0.5 * state[_DELTA]
     needed = 0
     if state[_ACCEPTED] > 0.0:
-        needed = _rows_needed(state, x, 0, n_dims, half_step)
+        needed = _rows_needed(state[_HEADER : _HEADER + n_dims], x[0], half_step)
     for i in range(1, t.shape[0]):
-        length = 0.0
-        for m in range(n_dims):
-            diff = x[i, m] - x[i - 1, m]
-            length += diff * diff
-        needed += int(math.sqrt(length) / half_step) + 3
+        needed += _rows_needed(x[i - 1], x[i], half_step)
     if needed > out_x.shape[0]:
         state[_ROOM] = needed
         return _NEED_ROOM
@@ -218,11 +214,7 @@ def _push_one(buffer, t, x):  # pragma: no cover - compiled
         state[_SEEN] += 1
         return problem
     if state[_ACCEPTED] > 0.0:
-        length = 0.0
-        for m in range(n_dims):
-            diff = x[m] - state[_HEADER + m]
-            length += diff * diff
-        needed = int(math.sqrt(length) / (0.5 * state[_DELTA])) + 3  # as _rows_needed
+        needed = _rows_needed(state[_HEADER : _HEADER + n_dims], x, 0.5 * state[_DELTA])
         if needed > rows:
             state[_ROOM] = needed
             return _NEED_ROOM
