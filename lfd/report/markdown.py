@@ -230,11 +230,11 @@ def _t2_inputs(part, methods: list[str]) -> str:
     return "; ".join(described)
 
 
-def _t2(part, saver, root, groups=None) -> str:
+def _t2(part, saver, root) -> str:
     values = demo_values(part)
     single = values[~values["group"].isin(MULTI_PATTERN_SHAPES)] if len(values) else values
     methods = _methods(values, T2_METHODS)
-    groups = _expected_groups(part, "t2") if groups is None else set(groups)
+    groups = _expected_groups(part, "t2")
     single_groups = {group for group in groups if group not in MULTI_PATTERN_SHAPES}
     rows = t2_comparison(values, methods, groups=groups)
     expected = rows[0]["expected_shapes"] if rows else 0
