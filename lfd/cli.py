@@ -219,10 +219,10 @@ def _check_stages(config) -> None:
             check_parameters(node, f"metrics.{name}")
 
 
-def _check_jobs(config, folder: Path, resume: bool) -> None:
-    """Before any job runs: refuse a sweep whose jobs differ from the sweep it resumes, or any job whose config
-    is bad (an override Hydra cannot apply, a value every group would fail with), or a job folder of another
-    configuration."""
+def _check_jobs(config, jobs: list[list[str]] | None, folder: Path, resume: bool) -> None:
+    """Before any job runs: refuse a sweep whose ``jobs`` (:func:`lfd.report.runs.sweep_jobs` of ``config``) differ
+    from the sweep it resumes, or any job whose config is bad (an override Hydra cannot apply, a value every group
+    would fail with), or a job folder of another configuration."""
     from hydra import compose
     from omegaconf import OmegaConf
 
@@ -230,7 +230,6 @@ def _check_jobs(config, folder: Path, resume: bool) -> None:
     from lfd.pipeline.runner import read_state
     from lfd.report.runs import sweep_jobs
 
-    jobs = sweep_jobs(config)
     if jobs is None:  # another sweeper: its jobs are its own
         return
     record = folder / "multirun.yaml"
@@ -330,8 +329,8 @@ class RunGuard:
                                           or launcher_jobs == 0):
             _refuse(f"hydra.launcher.n_jobs={launcher_jobs}: must be an integer >= 1 (or negative: all cores but "
                     "|n_jobs| - 1); nothing was run")
-        _check_jobs(config, folder, bool(config.get("resume")))
         jobs = sweep_jobs(config)
+        _check_jobs(config, jobs, folder, bool(config.get("resume")))
         _SESSION.mode, _SESSION.folder, _SESSION.jobs = "multirun", folder, None if jobs is None else len(jobs)
         _SESSION.resume = _resume_command(config, True, folder)
 
