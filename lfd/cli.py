@@ -629,11 +629,9 @@ def _explain_overrides(arguments: list[str]) -> list[str]:
 
 def _exit(code: int) -> None:
     """End the main process now: flush, stop the workers left idle, and skip the interpreter's seconds-long
-    shutdown, during which a signal would find no handler."""
+    shutdown, during which a signal would find no handler. (:func:`run` has released the lock and stderr.)"""
     import logging
 
-    _let_go()
-    _STDERR.release()
     for stream in (sys.stdout, sys.stderr):
         try:
             stream.flush()
