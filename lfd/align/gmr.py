@@ -155,21 +155,20 @@ class GMR(Aligner):
         init_params: str = "kmeans",
         random_state: int | None = 0,
     ) -> None:
-        if n_components != "auto" and (
-            isinstance(n_components, bool) or not isinstance(n_components, int | np.integer) or n_components < 1
-        ):
-            raise ValueError(f"n_components={n_components!r}: must be an integer >= 1 or 'auto'")
+        from lfd._arguments import ArgumentError, count
+
+        n_components = count("n_components", n_components, 1, words=("auto",))
         if mixture not in MIXTURES:
-            raise ValueError(f"mixture={mixture!r}: must be one of {MIXTURES}")
+            raise ArgumentError("mixture", mixture, f"must be one of {MIXTURES}")
         if mixture == "bayesian" and n_components == "auto":
             raise ValueError("n_components='auto': needs mixture='gaussian' (the bayesian mixture prunes on its own)")
         self.phase = phase
         self.reference = reference
         self.n_components = n_components
-        self.n_points = n_points
+        self.n_points = count("n_points", n_points, 2)
         self.mixture = mixture
         self.keep_endpoints = keep_endpoints
-        self.max_iter = max_iter
+        self.max_iter = count("max_iter", max_iter, 1)
         self.weight_concentration_prior = weight_concentration_prior
         self.covariance_type = covariance_type
         self.init_params = init_params
