@@ -3,9 +3,10 @@
     .venv/bin/python scripts/reproduce.py [OUT] [--docs docs]
 
 Every experiment is an ``lfd -m experiment=<id>`` sweep into ``OUT/<id>`` (default ``multirun/reproduction-<time>``,
-git-ignored); they run one after the other in this process, so the launcher's worker processes (and what they have
-compiled) are reused. Then ``lfd-report OUT`` writes ``report.md`` and ``figures/`` into ``--docs`` (default: OUT),
-with the wall time of each experiment (``--docs docs`` writes ``docs/reproduction.md``).
+git-ignored), composed in this process; the jobs of all of them run in one pool of the launcher's 2 worker processes,
+longest first (:func:`run`), so no core waits for a short sweep to end and each worker imports lfd and loads its
+compiled kernels once. Then ``lfd-report OUT`` writes ``report.md`` and ``figures/`` into ``--docs`` (default: OUT),
+with the total wall time and each experiment's job times (``--docs docs`` writes ``docs/reproduction.md``).
 """
 
 from __future__ import annotations
@@ -26,10 +27,11 @@ DTAN_OWN_EPOCHS = 150
 
 #: The sweeps of an experiment when not just ``lfd -m experiment=<id>`` (folder under OUT, overrides). T2 runs all 30
 #: shapes once, so that the report has both the paper's table (the 26 single-pattern shapes, filtered from these rows)
-#: and the 30-shape table; its DTAN-own-objective column is a sweep of its own with DTAN_OWN_EPOCHS.
+#: and the 30-shape table; its DTAN-own-objective column is a sweep of its own with DTAN_OWN_EPOCHS, composed first:
+#: its two jobs are the longest of the reproduction.
 SWEEPS = {
-    "t2": [("t2", ["t2_reading=all_shapes", "align=gmr_paper,euclidean,dba,softdtw,dtwgi,dtan"]),
-           ("t2_dtan_own", ["t2_reading=all_shapes", "align=dtan_variance", f"align.epochs={DTAN_OWN_EPOCHS}"])],
+    "t2": [("t2_dtan_own", ["t2_reading=all_shapes", "align=dtan_variance", f"align.epochs={DTAN_OWN_EPOCHS}"]),
+           ("t2", ["t2_reading=all_shapes", "align=gmr_paper,euclidean,dba,softdtw,dtwgi,dtan"])],
 }
 
 #: How the runs were made (settings, not results): written under the wall times.
@@ -70,23 +72,166 @@ end of this report):
 """
 
 
-def run(out: Path, experiments: list[str], command: str) -> dict:
-    """Run the sweeps of ``experiments`` into ``out``; their wall times, saved as ``out/wall_times.json``."""
-    from lfd.cli import run as lfd  # in this process: the launcher's workers serve every sweep
+#: Rough CPU seconds of a job on this 2-core machine (from the timings of a reproduction), used only to start the
+#: longest jobs first across all experiments: (sweep folder, an override of the job) -> seconds; the largest match
+#: counts, and a job that matches none counts 1 s. Wrong numbers cost wall time, never a result.
+JOB_SECONDS = {
+    ("t2_dtan_own", ""): 20, ("t2", "align=dba"): 8, ("t2", "align=gmr_paper"): 12, ("t2", "align=dtan"): 8,
+    ("t2", "align=softdtw"): 3, ("t2", "align=dtwgi"): 3, ("t2", "align=euclidean"): 2,
+    ("t3_synthetic", "pipeline=ss_dtan_variance"): 12, ("t3_synthetic", "pipeline=dtw_gmr"): 10,
+    ("t3_synthetic", "pipeline=time_gmr"): 7, ("t3_synthetic", "pipeline=ss_dtan"): 5, ("t3_synthetic", ""): 2,
+    ("f6a", ""): 6, ("f6b", "align.n_components=12"): 9, ("f6b", "align.n_components=8"): 6,
+    ("f6b", "align.n_components=5"): 3, ("f6b", "pipeline=ss_gmr"): 0.5, ("pose", "pipeline=time_gmr"): 7,
+    ("t1", ""): 8, ("t3", "pipeline=dtw_gmr"): 4, ("t3", "pipeline=time_gmr"): 4, ("f1b", "pipeline=time_gmr"): 1.5,
+}
 
-    walls = {}
+
+def job_seconds(folder: str, overrides: list[str]) -> float:
+    """The :data:`JOB_SECONDS` estimate of the job of sweep ``folder`` with ``overrides``."""
+    matches = [seconds for (where, override), seconds in JOB_SECONDS.items()
+               if where == folder and (override == "" or override in overrides)]
+    return max(matches, default=1.0)
+
+
+class _Planner:
+    """Stands in for ``joblib.Parallel`` in Hydra's joblib launcher while a sweep is composed: it keeps the sweep's
+    jobs (the launcher's own ``execute_job`` calls, which compose, write and run each job) and runs none, so that
+    the jobs of every experiment go to one pool (:func:`run`). The launcher gets completed placeholders back."""
+
+    def __init__(self, queue: _Queue) -> None:
+        self.queue, self.folder, self.options = queue, "", []
+
+    def __call__(self, **options):
+        self.options.append(options)
+        return self._keep
+
+    def _keep(self, tasks) -> list:
+        from hydra.core.utils import JobReturn, JobStatus
+
+        tasks = list(tasks)
+        for task in tasks:
+            self.queue.put(self.folder, task)
+        return [JobReturn(status=JobStatus.COMPLETED) for _ in tasks]
+
+
+class _Queue:
+    """The planned jobs, handed out longest first (:func:`job_seconds`) to the pool as it asks for the next one."""
+
+    def __init__(self) -> None:
+        import threading
+
+        self.jobs: list = []
+        self.count, self.closed = 0, False
+        self.ready = threading.Condition()
+
+    def put(self, folder: str, task) -> None:
+        with self.ready:
+            overrides = list(task[1][1])  # execute_job(idx, overrides, ...)
+            self.jobs.append((-job_seconds(folder, overrides), self.count, folder, task))
+            self.count += 1
+            self.ready.notify()
+
+    def close(self) -> None:
+        with self.ready:
+            self.closed = True
+            self.ready.notify()
+
+    def __iter__(self):
+        import heapq
+
+        from joblib import delayed
+
+        while True:
+            with self.ready:
+                self.ready.wait_for(lambda: self.jobs or self.closed)
+                if not self.jobs:
+                    return
+                heapq.heapify(self.jobs)
+                _, _, folder, (function, args, kwargs) = heapq.heappop(self.jobs)
+            yield delayed(_timed)(folder, function, args, kwargs)
+
+
+def _timed(folder: str, function, args, kwargs) -> tuple[str, float, float, object]:
+    """Run one job in a worker: its sweep folder, wall and CPU seconds, and Hydra's JobReturn."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = function(*args, **kwargs)
+    return folder, time.perf_counter() - wall, time.process_time() - cpu, result
+
+
+def run(out: Path, experiments: list[str], command: str) -> dict:
+    """Run the sweeps of ``experiments`` into ``out`` through one pool; their times, saved as ``out/wall_times.json``.
+
+    Each sweep is composed by ``lfd -m`` in this process (:func:`lfd.cli.run`: its folder checks, ``multirun.yaml``,
+    the launcher's log lines), but its jobs go to one pool of the launcher's settings (2 loky workers) for all
+    experiments, longest first, started while the later sweeps are still composed: a short sweep no longer leaves a
+    core idle at its end, and every worker imports lfd and loads its kernels once. Each job is the launcher's own
+    ``execute_job`` call, so every job folder holds what ``lfd -m`` writes.
+    """
+    import threading
+
+    from hydra_plugins.hydra_joblib_launcher import _core
+    from joblib import Parallel
+
+    from lfd.cli import EXIT_FAILED, EXIT_OK
+    from lfd.cli import run as lfd
+    from lfd.report.runs import completeness
+
+    if _core.Parallel is not Parallel:
+        raise RuntimeError("reproduce: hydra_joblib_launcher no longer calls joblib.Parallel; update run()")
+    queue = _Queue()
+    planner = _Planner(queue)
+    results: list = []
+    pool_error: list[BaseException] = []
+
+    def execute() -> None:
+        with queue.ready:
+            queue.ready.wait_for(lambda: planner.options or queue.closed)
+        if not planner.options:
+            return
+        try:
+            results.extend(Parallel(**planner.options[0])(iter(queue)))
+        except BaseException as error:  # noqa: BLE001 - re-raised in the main thread
+            pool_error.append(error)
+
     load_start = os.getloadavg()[0]
     start = time.perf_counter()
+    pool = threading.Thread(target=execute, name="reproduce-pool")
+    pool.start()
+    folders: dict[str, str] = {}
+    _core.Parallel = planner
+    try:
+        for experiment in experiments:
+            for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
+                planner.folder = folder
+                sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / folder}"]
+                code = lfd()  # composes the sweep and plans its jobs; their folders are not complete yet
+                if code not in (EXIT_OK, EXIT_FAILED):
+                    print(f"reproduce: experiment {experiment} ({folder}) stopped: {code}", file=sys.stderr)
+                else:
+                    folders[folder] = experiment
+    finally:
+        _core.Parallel = Parallel
+        queue.close()
+        pool.join()
+    if pool_error:
+        raise pool_error[0]
+    if any(options != planner.options[0] for options in planner.options):
+        print("reproduce: the sweeps asked for different launcher settings; all ran with the first", file=sys.stderr)
+    total = time.perf_counter() - start
+    walls = {experiment: 0.0 for experiment in experiments}
+    cpus = {experiment: 0.0 for experiment in experiments}
+    for folder, wall, cpu, result in results:
+        walls[folders[folder]] += wall
+        cpus[folders[folder]] += cpu
+    for folder, experiment in folders.items():
+        status = completeness(out / folder)
+        if not status.complete or status.failed_groups or status.count("refused"):
+            print(f"reproduce: experiment {experiment} ({folder}) is incomplete or has failed groups",
+                  file=sys.stderr)
     for experiment in experiments:
-        began = time.perf_counter()
-        for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
-            sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / folder}"]
-            code = lfd()
-            if code:
-                print(f"reproduce: experiment {experiment} ({folder}) stopped: {code}", file=sys.stderr)
-        walls[experiment] = time.perf_counter() - began
-        print(f"reproduce: {experiment} took {walls[experiment]:.0f} s", flush=True)
-    timing = {"command": command, "walls": walls, "total": time.perf_counter() - start, "cores": os.cpu_count(),
+        print(f"reproduce: {experiment}: jobs {walls[experiment]:.0f} s wall, {cpus[experiment]:.0f} s CPU",
+              flush=True)
+    timing = {"command": command, "walls": walls, "cpus": cpus, "total": total, "cores": os.cpu_count(),
               "load_start": load_start, "load_end": os.getloadavg()[0]}
     (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
     return timing
@@ -110,16 +255,18 @@ def main() -> None:
         timing = json.loads((out / "wall_times.json").read_text())
     else:
         timing = run(out, arguments.only, command)
-    walls, total = timing["walls"], timing["total"]
+    walls, total, cpus = timing["walls"], timing["total"], timing.get("cpus", {})
     lines = [
-        f"Full reproduction: `.venv/bin/python {timing['command']}` ({len(walls)} experiments, joblib launcher, "
-        f"2 jobs at once, on {timing['cores']} cores): **{total:.0f} s = {total / 60:.1f} minutes** wall time for "
-        "the experiments (start-up and this report not included). The machine is shared: its 1-minute load average "
-        f"was {timing['load_start']:.1f} at the start and {timing['load_end']:.1f} at the end.",
+        f"Full reproduction: `.venv/bin/python {timing['command']}` ({len(walls)} experiments, their jobs through one "
+        f"pool of the joblib launcher's 2 workers, longest first, on {timing['cores']} cores): **{total:.0f} s = "
+        f"{total / 60:.1f} minutes** wall time for the experiments (start-up and this report not included). The "
+        f"machine is shared: its 1-minute load average was {timing['load_start']:.1f} at the start and "
+        f"{timing['load_end']:.1f} at the end. Per experiment, the sum over its jobs (they run side by side with "
+        "other experiments' jobs):",
         "",
-        "| experiment | wall time [s] |",
-        "|---|---|",
-        *[f"| {name} | {seconds:.0f} |" for name, seconds in walls.items()],
+        "| experiment | jobs' wall time [s] | jobs' CPU time [s] |",
+        "|---|---|---|",
+        *[f"| {name} | {seconds:.0f} | {cpus.get(name, float('nan')):.0f} |" for name, seconds in walls.items()],
         "",
         NOTES,
     ]
