@@ -7,8 +7,8 @@ series of different lengths are first resampled to the longer length by linear i
 index. A dimension in which either signal is constant (AutoLab's z) has no phase or spectrum and is left out of the
 three synchrony averages. ``l2`` is the cumulative error ``sum_t ||a_t - b_t||`` over all dimensions at once.
 
-rho is multiSyncPy's function on each pair; symbolic entropy and snCSD are multiSyncPy's definitions computed for all
-(demo, dimension) pairs at once (its functions loop in Python over the time steps: 0.5 s per LASA group at 1000
+rho, symbolic entropy and snCSD are multiSyncPy's definitions computed for all (demo, dimension) pairs at once (its
+functions take one pair a call, and entropy loops in Python over the time steps: 0.5 s per LASA group at 1000
 points); the tests hold them equal to direct multiSyncPy calls.
 
 References
@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-# multiSyncPy (it imports seaborn and pyplot) and scipy.signal are imported where they are used: importing lfd, as
-# every command-line call and worker does, stays fast.
+# scipy.signal is imported where it is used: importing lfd, as every command-line call and worker does, stays fast
+# (multiSyncPy, which imports seaborn and pyplot, is not needed: its definitions are computed here).
 
 __all__ = ["entropy", "equal_length", "l2", "rho", "sncsd", "stretch", "synchrony"]
 
@@ -91,12 +91,20 @@ def _pairs(series: np.ndarray, barycenter: np.ndarray) -> tuple[np.ndarray, np.n
 
 
 def _rho(x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    """multiSyncPy's group rho of each pair (2, n), phases from the analytic signal; shape (n_demos, n_dims)."""
-    from multiSyncPy import synchrony_metrics
+    """``multiSyncPy.synchrony_metrics.rho`` of each pair (2, n), batched; shape (n_demos, n_dims).
+
+    As there, with phases from the analytic signal: the group's mean phase ``q`` at each step, each signal's phase
+    relative to it and that relative phase's circular mean ``phi_bar``, then ``|mean over the two signals of
+    exp(i (phi - phi_bar))|`` averaged over time. The same operations in the same order, over all pairs at once.
+    """
     from scipy.signal import hilbert
 
     phases = np.angle(hilbert(np.stack([x, y], axis=2), axis=-1))  # (D, d, 2, n)
-    return np.array([[synchrony_metrics.rho(pair)[1] for pair in demo] for demo in phases])
+    q_dash = np.exp(phases * 1j).mean(axis=-2)  # (D, d, n)
+    phi = phases - np.arctan2(q_dash.imag, q_dash.real)[..., None, :]
+    phi_bar_dash = np.exp(phi * 1j).mean(axis=-1)  # (D, d, 2)
+    phi_bar = np.arctan2(phi_bar_dash.imag, phi_bar_dash.real)
+    return np.abs(np.exp((phi - phi_bar[..., None]) * 1j).mean(axis=-2)).mean(axis=-1)
 
 
 def _entropy(x: np.ndarray, y: np.ndarray) -> np.ndarray:
