@@ -14,7 +14,7 @@ from scipy.spatial.transform import Rotation
 from lfd.align import GMR
 from lfd.pipeline import LoadSynthetic, OrientationMetrics, Pipeline, SpatialResample
 from lfd.report import write_report
-from lfd.report.pose import angle_verdict
+from lfd.report.sections.pose import angle_verdict
 
 LAM = 0.1
 

@@ -17,7 +17,7 @@ from omegaconf import open_dict
 
 from lfd.cli import build_pipeline, conf_dir
 from lfd.report import write_report
-from lfd.report.markdown import SECTIONS
+from lfd.report.sections import SECTIONS
 
 SMALL_DATA = ["dataset=synthetic", "dataset.n_sets=1", "dataset.n_demos=3", "dataset.n_samples=400",
               "dataset.path=wave", "runner.progress=false", "runner.n_jobs=1"]

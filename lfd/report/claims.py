@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lfd.report.tables import T2_BETTER, _with_values
+from lfd.report.tables import T2_BETTER, with_values
 
 __all__ = [
     "ALPHA",
@@ -144,7 +144,7 @@ def t2_cell(values, method: str, metric: str, groups: Iterable[str] | None = Non
     claim = f"T2 {method}/{metric}: arc length better than time"
     needed = set(values["group"]) if groups is None and len(values) else set(groups or ())
     rows = _select(values, method=method, metric=metric)
-    have = {domain: _with_values(_select(rows, domain=domain)) & needed for domain in ("time", "arc_length")}
+    have = {domain: with_values(_select(rows, domain=domain)) & needed for domain in ("time", "arc_length")}
     if not needed or any(len(found) < len(needed) for found in have.values()):
         return Verdict(claim, NOT_TESTABLE, f"shapes with values: time {len(have['time'])}, arc length "
                                             f"{len(have['arc_length'])} of {len(needed)}")
@@ -193,7 +193,7 @@ def t3_order(values, metric: str, reference: str = "recordings", order: Sequence
         rows = _select(values, label=label, metric=column)
         found = _finite(rows["value"])
         if found.size:
-            means[label], groups[label] = found.mean(), _with_values(rows)
+            means[label], groups[label] = found.mean(), with_values(rows)
     shown = ", ".join(f"{label} {_g(value)}" for label, value in means.items())
     missing = [label for label in order if label not in means]
     if missing:

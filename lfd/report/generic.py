@@ -1,5 +1,5 @@
 """The report of runs outside the paper's experiments (``experiment=quick``, a user's own runs): one row per distinct
-configuration, and the legend that says what each number is.
+configuration, and the legend that says what each number is; :func:`section` is the report's section of such runs.
 
 Runs that share a pipeline label (``SS/GMR``) but differ in their configuration are told apart by what differs: the
 configuration columns of their rows (``resample.delta=0.01``), else their overrides (``.hydra/overrides.yaml``), else
@@ -12,7 +12,11 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["METRIC_LEGEND", "distinct_labels", "legend", "not_converged"]
+from lfd.report.arrays import overlays
+from lfd.report.rows import GEOMETRY, SYNCHRONY
+from lfd.report.tables import summary
+
+__all__ = ["METRIC_LEGEND", "distinct_labels", "legend", "not_converged", "section"]
 
 #: Per metric column: its name in the table, what it measures, its unit, and which way is better (+1 higher).
 METRIC_LEGEND = {
@@ -121,3 +125,14 @@ def not_converged(part) -> str:
     names = "; ".join(f"{label}: {group}" for label, group in zip(rows["label"], rows["group"], strict=True))
     return (f"**Not converged: {len(rows)} of {len(ok)} group(s)** ({names}); their values are in the table above "
             "and in metrics.csv, from the aligner's last iteration.\n")
+
+
+def section(part, saver, root, name: str) -> str:
+    """One row per distinct configuration (labels told apart by what differs), its legend, the non-converged groups,
+    one figure per configuration."""
+    metrics = [metric for metric in SYNCHRONY + ["hausdorff", "dtw"] + GEOMETRY + ["truth_hausdorff", "truth_dtw"]
+               if metric in part]
+    part = distinct_labels(part, root)
+    names = {metric: METRIC_LEGEND[metric][0] for metric in metrics if metric in METRIC_LEGEND}
+    return "\n".join([legend(metrics), summary(part, ["label"], metrics, names=names), "",
+                      not_converged(part), overlays(root, part, saver, name)])

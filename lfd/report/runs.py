@@ -15,6 +15,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from lfd.report.format import markdown_table
+
 __all__ = ["Completeness", "RunStatus", "completeness", "job_key", "read_runs", "status_section", "sweep_jobs"]
 
 #: Columns every table has, also when no row could be read.
@@ -287,8 +289,6 @@ def read_runs(path: str | Path):
 
 def status_section(status: Completeness) -> str:
     """Markdown: whether every job and group finished; what is missing, incomplete or unreadable."""
-    from lfd.report.tables import markdown_table
-
     if status.complete:
         jobs = len(status.runs)
         return f"All {jobs} run(s) complete: every group of every job has its row; {status.failed_groups} failed.\n"

@@ -1,4 +1,4 @@
-"""Tables from run outputs: read every ``metrics.csv`` under a folder, the values per demo, the paper's numbers beside.
+"""Tables from run outputs (:func:`lfd.report.runs.read_runs`): the values per demo, the paper's numbers beside.
 
 The paper's numbers are those of Braglia et al., IROS 2025 (Tables I-III); they are facts quoted for comparison, not
 results of this code. :func:`demo_values` turns the metrics rows into one value per (group, demo, metric), from which
@@ -11,7 +11,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from lfd.report.runs import read_runs
+from lfd.report.format import markdown_table, mean_std
 
 __all__ = [
     "COMPARISON_COLUMNS",
@@ -29,14 +29,12 @@ __all__ = [
     "T3_READINGS",
     "demo_values",
     "l2_spread",
-    "markdown_table",
-    "mean_std",
-    "read_runs",
     "spread",
     "summary",
     "t2_comparison",
     "t3_comparison",
     "t3_ratios",
+    "with_values",
 ]
 
 METRIC_NAMES = {
@@ -132,7 +130,7 @@ def demo_values(table):
     Parameters
     ----------
     table : DataFrame
-        Metrics rows (:func:`read_runs`); only those without an error are used.
+        Metrics rows (:func:`lfd.report.runs.read_runs`); only those without an error are used.
 
     Returns
     -------
@@ -186,13 +184,13 @@ def t2_comparison(values, methods: Sequence[str], single_pattern: bool = True, g
     out = []
     keep = (lambda names: {name for name in names if name not in MULTI_PATTERN_SHAPES}) if single_pattern else set
     single = values[~values["group"].isin(MULTI_PATTERN_SHAPES)] if len(values) and single_pattern else values
-    expected = keep(groups) if groups is not None else keep(_with_values(single))
+    expected = keep(groups) if groups is not None else keep(with_values(single))
     for method in methods:
         rows = single[single["method"] == method] if len(single) else single
         for domain_index, domain in enumerate(("time", "arc_length")):
             for metric in PAPER_T2:
                 part = rows[(rows["domain"] == domain) & (rows["metric"] == metric)] if len(rows) else rows
-                shapes = _with_values(part) & expected
+                shapes = with_values(part) & expected
                 part = part[part["group"].isin(shapes)] if len(part) else part
                 mean, std, _ = spread(part["value"] if len(part) else [])
                 paper = PAPER_T2[metric].get(method)
@@ -209,7 +207,7 @@ def t2_comparison(values, methods: Sequence[str], single_pattern: bool = True, g
     return out
 
 
-def _with_values(rows) -> set:
+def with_values(rows) -> set:
     """The groups with at least one finite value in ``rows``."""
     if not len(rows):
         return set()
@@ -288,28 +286,6 @@ def t3_ratios(rows: Sequence[dict], reading: str = "paper", metric: str = "dtw",
             within = bool(np.isfinite(ours) and ours > 0 and 1.0 / factor <= ours / paper <= factor)
             out.append((row["method"], ours, paper, within))
     return out
-
-
-def mean_std(values, digits: int = 3) -> str:
-    """``"mean +- std"`` of the finite values (population std, as over groups), or ``"-"`` when there are none."""
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values)]
-    if values.size == 0:
-        return "-"
-    return f"{_fmt(values.mean(), digits)} ± {_fmt(values.std(), digits)}"
-
-
-def _fmt(value: float, digits: int) -> str:
-    if value != 0 and (abs(value) < 10 ** -(digits - 1) or abs(value) >= 1e5):
-        return f"{value:.{digits - 1}e}"
-    return f"{value:.{digits}f}"
-
-
-def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
-    """A GitHub-flavoured Markdown table."""
-    lines = ["| " + " | ".join(str(cell) for cell in header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(cell) for cell in row) + " |" for row in rows]
-    return "\n".join(lines)
 
 
 def summary(table, by: Sequence[str], metrics: Sequence[str], digits: int = 3, names: dict | None = None) -> str:

@@ -1,18 +1,20 @@
 """The pose section of the report (``experiment=pose``): errors against the true pose path, the verdict, 3-D frames.
 
 The verdict is computed here from the rows (:func:`angle_verdict`); :func:`section` only renders it, with the table
-and the figure (:func:`pose_frames`).
+and the figure (:func:`lfd.report.figures.pose_frames`).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
-from lfd.report.tables import markdown_table, mean_std
+from lfd.report.arrays import group_arrays
+from lfd.report.figures import pose_frames
+from lfd.report.format import markdown_table, mean_std
 
-__all__ = ["POSE_LABELS", "POSE_METRICS", "angle_verdict", "pose_frames", "section"]
+__all__ = ["POSE_LABELS", "POSE_METRICS", "SECTIONS", "angle_verdict", "section"]
 
 POSE_LABELS = ["TIME/GMR", "SS/EUC", "SS/GMR"]
 
@@ -93,65 +95,8 @@ def _explain(rows, verdict: dict, needed: int) -> str:
     )
 
 
-def pose_frames(arrays: Mapping[str, Mapping[str, np.ndarray]], title: str | None = None, n_frames: int = 10):
-    """3-D paths with orientation frames along them: the demos (grey) against the barycenter (colour), per pipeline.
-
-    Parameters
-    ----------
-    arrays : mapping of pipeline label -> arrays
-        ``raw_x`` (sum N_i, 3), ``raw_q`` (sum N_i, 4), ``raw_offsets`` (D + 1,), ``barycenter`` (M, 3) and
-        ``barycenter_q`` (M, 4), optionally ``truth`` (P, 3): a group's ``groups/<group>.npz``.
-    title : str, optional
-    n_frames : int
-        Frames drawn along each path, evenly spaced in sample index; x, y, z axes in red, green, blue.
-    """
-    from scipy.spatial.transform import Rotation
-
-    from lfd.report.figures import _pyplot, _split, _thin
-
-    plt = _pyplot()
-    labels = list(arrays)
-    figure = plt.figure(figsize=(4.2 * max(1, len(labels)), 4.2))
-    for index, label in enumerate(labels, start=1):
-        group = arrays[label]
-        axis = figure.add_subplot(1, max(1, len(labels)), index, projection="3d")
-        barycenter = np.asarray(group["barycenter"])
-        size = 0.12 * float(np.ptp(barycenter, axis=0).max() or 1.0)
-
-        def frames(x, q, alpha, width):
-            at = np.linspace(0, len(x) - 1, n_frames).round().astype(int)
-            axes = Rotation.from_quat(q[at]).as_matrix()  # (n, 3, 3), columns = the frame's axes
-            for column, color in enumerate(("tab:red", "tab:green", "tab:blue")):
-                axis.quiver(*x[at].T, *(size * axes[:, :, column]).T, color=color, alpha=alpha, linewidth=width)
-
-        for x, q in zip(_split(np.asarray(group["raw_x"]), np.asarray(group["raw_offsets"])),
-                        _split(np.asarray(group["raw_q"]), np.asarray(group["raw_offsets"])), strict=True):
-            thin = _thin(x)
-            axis.plot(*thin.T, color="0.6", linewidth=0.6)
-            frames(x, q, 0.25, 0.6)
-        if "truth" in group:
-            axis.plot(*np.asarray(group["truth"]).T, "k--", linewidth=0.8)
-        axis.plot(*barycenter.T, color="black", linewidth=1.6)
-        frames(barycenter, np.asarray(group["barycenter_q"]), 1.0, 1.4)
-        # one scale on all three axes, so that a planar path lies flat and frames keep their right angles
-        low, high = barycenter.min(axis=0), barycenter.max(axis=0)
-        center, half = 0.5 * (low + high), 0.6 * float((high - low).max() or 1.0)
-        setters = (axis.set_xlim, axis.set_ylim, axis.set_zlim)
-        for setter, middle, share in zip(setters, center, (1, 1, 0.5), strict=True):
-            setter(middle - share * half, middle + share * half)
-        axis.set_box_aspect((1, 1, 0.5))
-        axis.set_title(label, fontsize=9)
-        axis.tick_params(labelsize=6)
-    if title:
-        figure.suptitle(title, fontsize=9)
-    figure.tight_layout()
-    return figure
-
-
 def section(part, saver, root) -> str:
     """The report section of ``experiment=pose``: table over the seeds, the verdict, the 3-D frames of one seed."""
-    from lfd.report.markdown import _group_arrays
-
     ok = part[part["error"] == ""]
     labels = [label for label in POSE_LABELS if (ok["label"] == label).any()]
     labels += [label for label in dict.fromkeys(ok["label"]) if label not in labels]
@@ -173,7 +118,7 @@ def section(part, saver, root) -> str:
         first = per_seed[0]
         arrays = {}
         for label in labels:
-            found = _group_arrays(root, ok[(ok["label"] == label) & (ok["group"] == first)])
+            found = group_arrays(root, ok[(ok["label"] == label) & (ok["group"] == first)])
             if first in found and {"raw_q", "barycenter_q"} <= set(found[first]):
                 arrays[label] = found[first]
         if arrays:
@@ -182,3 +127,6 @@ def section(part, saver, root) -> str:
                                    f"Pose skills, {first}: 3-D paths with orientation frames, demos against the "
                                    "barycenter (dashed: the true path)"))
     return "\n".join(text)
+
+
+SECTIONS = {"pose": ("Pose skills (issue 12): TIME/GMR, SS/EUC, SS/GMR against the true pose path", section)}
