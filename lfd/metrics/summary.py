@@ -95,11 +95,7 @@ def alignment_metrics(
         series = np.asarray(alignment.aligned, dtype=np.float64)
         series = series if n_points is None else np.stack([stretch(copy, n_points) for copy in series])
     compared = barycenter if n_points is None else stretch(barycenter, n_points)
-    if per_demo:  # one pass per demo: the same values synchrony() averages
-        values = [synchrony(one[None], compared) for one in series]
-        out: dict = {key: np.array([value[key] for value in values]) for key in values[0]}
-    else:
-        out = synchrony(series, compared)
+    out: dict = synchrony(series, compared, per_demo=per_demo)  # per demo: the values synchrony() averages
     reduce = np.asarray if per_demo else (lambda values: float(np.mean(values)))
     squared = [dtw_score(barycenter, demo.x) for demo in demos]
     out["hausdorff"] = reduce([hausdorff(barycenter, demo.x) for demo in demos])

@@ -199,7 +199,7 @@ def l2(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.linalg.norm(a - b, axis=1).sum())
 
 
-def synchrony(aligned: np.ndarray, barycenter: np.ndarray) -> dict[str, float]:
+def synchrony(aligned: np.ndarray, barycenter: np.ndarray, per_demo: bool = False) -> dict:
     """rho, entropy, snCSD and l2 of every demo against the barycenter, averaged over demos (one batched pass).
 
     Parameters
@@ -207,17 +207,24 @@ def synchrony(aligned: np.ndarray, barycenter: np.ndarray) -> dict[str, float]:
     aligned : array, shape (n_demos, n_points, n_dims)
         The series compared with the barycenter (see :func:`lfd.metrics.alignment_metrics`).
     barycenter : array, shape (n_points, n_dims)
+    per_demo : bool
+        Return each demo's own values, arrays of shape (n_demos,) (NaN where a demo has no finite value), instead of
+        their means; the same values as this function on each demo alone.
 
     Returns
     -------
     dict
         ``{"rho", "entropy", "sncsd", "l2"}``, each the mean over demos (NaN-free demos and dimensions only for the
-        first three).
+        first three), or with ``per_demo`` each demo's value.
     """
     x, y, varies = _pairs(np.asarray(aligned, dtype=np.float64), barycenter)
     out = {}
     for key, kernel in (("rho", _rho), ("entropy", _entropy), ("sncsd", _sncsd)):
         values = _per_demo(kernel(x, y), varies)
-        out[key] = float(np.nanmean(values)) if np.isfinite(values).any() else float("nan")
-    out["l2"] = float(np.mean(np.linalg.norm(x - y, axis=1).sum(axis=1)))
+        if per_demo:
+            out[key] = np.where(np.isfinite(values), values, np.nan)
+        else:
+            out[key] = float(np.nanmean(values)) if np.isfinite(values).any() else float("nan")
+    l2_values = np.linalg.norm(x - y, axis=1).sum(axis=1)
+    out["l2"] = l2_values if per_demo else float(np.mean(l2_values))
     return out
