@@ -8,11 +8,11 @@ The message names the argument and its value, ``delta=-1: must be > 0``; the err
 from __future__ import annotations
 
 import math
-from collections.abc import Collection
+from collections.abc import Collection, Mapping, Sequence
 from numbers import Integral, Real
 from typing import Any
 
-__all__ = ["ArgumentError", "count", "finite", "positive"]
+__all__ = ["ArgumentError", "count", "finite", "non_negative", "positive"]
 
 
 class ArgumentError(ValueError):
@@ -34,6 +34,15 @@ class ArgumentError(ValueError):
         super().__init__(f"{argument}={shown}: {must}")
 
 
+def _kind(value: Any) -> str:
+    """The value's type as a config spells it (an OmegaConf ListConfig is a list)."""
+    if isinstance(value, Mapping):
+        return "dict"
+    if isinstance(value, Sequence) and not isinstance(value, str):
+        return "list"
+    return type(value).__name__
+
+
 def _is_number(value: Any) -> bool:
     return isinstance(value, Real) and not isinstance(value, bool)
 
@@ -47,7 +56,7 @@ def finite(argument: str, value: Any) -> float:
         ``<argument>=<value>: must be a number, not <type>`` or ``... must be a finite number``.
     """
     if not _is_number(value):
-        raise ArgumentError(argument, value, f"must be a number, not {type(value).__name__}")
+        raise ArgumentError(argument, value, f"must be a number, not {_kind(value)}")
     if not math.isfinite(value):
         raise ArgumentError(argument, value, "must be a finite number")
     return float(value)
@@ -62,11 +71,24 @@ def positive(argument: str, value: Any) -> float:
         ``<argument>=<value>: must be > 0`` (or ``must be a number > 0, not <type>``, ``must be a finite number``).
     """
     if not _is_number(value):
-        raise ArgumentError(argument, value, f"must be a number > 0, not {type(value).__name__}")
+        raise ArgumentError(argument, value, f"must be a number > 0, not {_kind(value)}")
     if not math.isfinite(value):
         raise ArgumentError(argument, value, "must be a finite number")
     if not value > 0:
         raise ArgumentError(argument, value, "must be > 0")
+    return float(value)
+
+
+def non_negative(argument: str, value: Any) -> float:
+    """``value`` as a float, refused unless a finite number >= 0 (a factor, a length scale that may be zero).
+
+    Raises
+    ------
+    ArgumentError
+        ``<argument>=<value>: must be >= 0`` (or ``must be a number, not <type>``, ``must be a finite number``).
+    """
+    if not finite(argument, value) >= 0.0:
+        raise ArgumentError(argument, value, "must be >= 0")
     return float(value)
 
 

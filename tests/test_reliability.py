@@ -15,7 +15,7 @@ import pytest
 from lfd.align import Euclidean
 from lfd.datasets import load_lasa
 from lfd.pipeline import OutputExists, Pipeline, ResumeMismatch, SpatialResample
-from lfd.pipeline.instantiate import ConfigError, check_parameters
+from lfd.pipeline.instantiate import ConfigError, check_parameters, instantiate
 from lfd.report import read_runs, write_report
 from lfd.report.runs import completeness
 
@@ -130,18 +130,20 @@ def test_a_t2_cell_with_a_missing_domain_is_not_testable(tmp_path):
 
 
 @pytest.mark.parametrize(
-    ("node", "message"),
+    ("key", "node", "message"),
     [
-        ({"delta": -1.0}, "resample.delta=-1.0: must be > 0"),
-        ({"delta": 0}, "resample.delta=0: must be > 0"),
-        ({"delta": math.nan}, "resample.delta=nan: must be a finite number"),
-        ({"delta": math.inf}, "resample.delta=inf: must be a finite number"),
-        ({"n_components": 0}, "resample.n_components=0: must be an integer >= 1"),
-        ({"shapes": []}, "resample.shapes=[]: empty"),
+        ("resample", {"_target_": "lfd.pipeline.SpatialResample", "delta": -1.0}, "resample.delta=-1.0: must be > 0"),
+        ("resample", {"_target_": "lfd.pipeline.SpatialResample", "delta": 0}, "resample.delta=0: must be > 0"),
+        ("resample", {"_target_": "lfd.pipeline.SpatialResample", "delta": math.nan},
+         "resample.delta=nan: must be a finite number"),
+        ("resample", {"_target_": "lfd.pipeline.SpatialResample", "delta": math.inf},
+         "resample.delta=inf: must be a finite number"),
+        ("align", {"_target_": "lfd.align.GMR", "n_components": 0}, "align.n_components=0: must be an integer >= 1"),
+        ("dataset", {"_target_": "lfd.pipeline.LoadLasa", "shapes": []}, "dataset.shapes=[]: empty"),
     ],
 )
-def test_parameters_that_fail_every_group_are_refused_naming_the_key(node, message):
+def test_parameters_that_fail_every_group_are_refused_naming_the_key(key, node, message):
     with pytest.raises(ConfigError) as refused:
-        check_parameters({"_target_": "lfd.pipeline.SpatialResample", **node}, "resample")
+        instantiate(node, key=key)
     assert str(refused.value).startswith(message)
     check_parameters({"delta": 0.02, "tolerance": None, "shapes": None, "n_components": 3}, "resample")

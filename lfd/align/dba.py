@@ -18,6 +18,7 @@ import math
 
 import numpy as np
 
+from lfd._arguments import count
 from lfd.align._grid import common_grid, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.demos import DemoSet
@@ -49,8 +50,8 @@ class DBA(Aligner):
     min_demos = 2
 
     def __init__(self, n_points: int | None = None, max_iter: int = 30, tol: float = 1e-5) -> None:
-        self.n_points = n_points
-        self.max_iter = max_iter
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
+        self.max_iter = count("max_iter", max_iter, 1)
         self.tol = tol
 
     def _fit(self, demos: DemoSet) -> Alignment:
@@ -121,10 +122,12 @@ def update(series, paths: list[np.ndarray], n_points: int) -> np.ndarray:
     """
     n_dims = series[0].shape[-1]
     sums, counts = np.zeros((n_points, n_dims)), np.zeros(n_points)
+    matrices: dict[int, np.ndarray] = {}  # one zero matrix per series length, its path's ones cleared after use
     for path, x in zip(paths, series, strict=True):
         x = np.asarray(x, dtype=np.float64)
-        warping = np.zeros((n_points, x.shape[0]))
+        warping = matrices.setdefault(x.shape[0], np.zeros((n_points, x.shape[0])))
         warping[path[:, 0], path[:, 1]] = 1.0
         sums += warping.dot(x)
+        warping[path[:, 0], path[:, 1]] = 0.0
         counts += np.bincount(path[:, 0], minlength=n_points)
     return (1.0 / counts)[:, None] * sums  # tslearn: diag(1 / counts) @ sums, whose other terms are exact zeros

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lfd._arguments import count
 from lfd.align._grid import common_grid, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.demos import DemoSet
@@ -188,8 +189,8 @@ class DTWGI(Aligner):
         reflections: bool = False,
         n_init: int = 1,
     ) -> None:
-        self.n_points = n_points
-        self.max_iter = max_iter
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
+        self.max_iter = count("max_iter", max_iter, 1)
         self.tol = tol
         self.max_rounds = max_rounds
         self.reflections = reflections

@@ -11,6 +11,7 @@ Tavenard, R. et al. (2020). Tslearn, a machine learning toolkit for time series 
 
 from __future__ import annotations
 
+from lfd._arguments import count
 from lfd.align._grid import common_grid
 from lfd.align.base import Aligner, Alignment
 from lfd.align.orientation import mean_path, on_common_grid
@@ -39,7 +40,7 @@ class Euclidean(Aligner):
     orientation = True
 
     def __init__(self, n_points: int | None = None) -> None:
-        self.n_points = n_points
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
 
     def _fit(self, demos: DemoSet) -> Alignment:
         series = common_grid(demos, self.n_points)

@@ -19,6 +19,7 @@ import numba
 import numpy as np
 from scipy.optimize import minimize
 
+from lfd._arguments import count
 from lfd.align._grid import common_grid, warp_onto
 from lfd.align.base import Aligner, Alignment
 from lfd.demos import DemoSet
@@ -54,8 +55,8 @@ class SoftDTW(Aligner):
 
     def __init__(self, gamma: float = 1.0, n_points: int | None = None, max_iter: int = 50, tol: float = 1e-3) -> None:
         self.gamma = gamma
-        self.n_points = n_points
-        self.max_iter = max_iter
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
+        self.max_iter = count("max_iter", max_iter, 1)
         self.tol = tol
 
     def _fit(self, demos: DemoSet) -> Alignment:

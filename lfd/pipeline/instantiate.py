@@ -4,16 +4,18 @@ Every ``_target_`` in ``conf/`` is built here, through :func:`hydra.utils.instan
 lives under an allowed prefix (Hydra 1.4 will ask for such an allow-list). ``lfd.`` is always allowed; a user's own
 stage is allowed by adding its package to ``allowed_targets`` in the config (or the ``prefixes`` argument).
 
-Before a node is built, its parameters are checked (:func:`check_parameters`): a value that would make every group
-fail (a NaN or infinite number, ``delta <= 0``, ``n_components < 1``, an empty list of shapes) is refused with the
-command-line key that holds it, before any work starts.
+Before a node is built, its values are checked (:func:`check_parameters`: no NaN or infinite number, no empty list
+of shapes); then its class checks its own arguments when built (``delta <= 0``, ``n_components < 1``: each rule is in
+its constructor, :mod:`lfd._arguments`), and a refusal names the command-line key that holds the value,
+``resample.delta=-1: must be > 0``, before any work starts.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from typing import Any
+
+from lfd._arguments import ArgumentError, finite
 
 __all__ = [
     "ALLOWED_PREFIXES",
@@ -34,51 +36,22 @@ class TargetNotAllowed(ValueError):
 
 
 class ConfigError(ValueError):
-    """A parameter no group could run with, or a stage that cannot be built; the message names the key."""
-
-
-def _positive(value: Any) -> bool:
-    return value > 0
-
-
-def _count(least: int) -> Callable[[Any], bool]:
-    return lambda value: float(value).is_integer() and value >= least
-
-
-#: Parameter name -> (test, what the value must be); applies to the parameter in any stage that has it.
-#: The value must be a number (or null), or one of :data:`PARAMETER_WORDS`.
-PARAMETER_RULES: dict[str, tuple[Callable[[Any], bool], str]] = {
-    "delta": (_positive, "> 0"),
-    "delta_start": (_positive, "> 0"),
-    "max_hausdorff": (_positive, "> 0"),
-    "tolerance": (_positive, "> 0"),
-    "speed": (_positive, "> 0"),
-    "n_components": (_count(1), "an integer >= 1"),
-    "n_points": (_count(2), "an integer >= 2"),
-    "n_samples": (_count(2), "an integer >= 2"),
-    "n_demos": (_count(1), "an integer >= 1"),
-    "n_sets": (_count(1), "an integer >= 1"),
-    "max_iter": (_count(1), "an integer >= 1"),
-    "epochs": (_count(1), "an integer >= 1"),
-}
-
-
-#: Words a numeric parameter may hold instead of a number (``align.n_components=auto``: chosen by BIC).
-PARAMETER_WORDS: dict[str, tuple[str, ...]] = {"n_components": ("auto",)}
+    """A value no group could run with, or a stage that refused its arguments; the message names the key."""
 
 
 def check_parameters(config: Any, key: str) -> None:
-    """Refuse the parameters of a node that would make every group fail.
+    """Refuse the values of a node that no stage could use, whatever its parameters are named.
 
-    Every number must be finite; the parameters of :data:`PARAMETER_RULES` must be numbers (not a string, a list or
-    a boolean) that meet their rule; a list (shapes, symbols) must not be empty (``null`` means all).
+    Every number must be finite and a list (shapes, symbols) must not be empty (``null`` means all). What each
+    parameter must be (``delta > 0``, ``n_components >= 1``) is its class's own rule, checked by its constructor
+    (:mod:`lfd._arguments`); :func:`instantiate` names the key of a refused argument.
 
     Parameters
     ----------
     config : DictConfig or dict
         A stage node.
     key : str
-        Its key in the config (``"resample"``), for the message: ``resample.delta=-1.0: must be > 0``.
+        Its key in the config (``"resample"``), for the message: ``resample.delta=nan: must be a finite number``.
 
     Raises
     ------
@@ -95,25 +68,16 @@ def check_parameters(config: Any, key: str) -> None:
         if str(name).startswith("_") or value is None:
             continue
         where = f"{key}.{name}"
-        rule = PARAMETER_RULES.get(str(name))
-        if (rule is not None and (isinstance(value, bool) or not isinstance(value, int | float))
-                and value not in PARAMETER_WORDS.get(str(name), ())):
-            words = "".join(f" or '{word}'" for word in PARAMETER_WORDS.get(str(name), ()))
-            shown = "(empty)" if value == "" else value
-            raise ConfigError(f"{where}={shown}: must be a number {rule[1]}{words}, not {type(value).__name__}")
         if isinstance(value, Mapping):
             check_parameters(value, where)
-            continue
-        if isinstance(value, list | tuple):
+        elif isinstance(value, list | tuple):
             if not value:
                 raise ConfigError(f"{where}=[]: empty; name at least one, or set it to null for all")
-            continue
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            continue
-        if not math.isfinite(value):
-            raise ConfigError(f"{where}={value}: must be a finite number")
-        if rule is not None and not rule[0](value):
-            raise ConfigError(f"{where}={value}: must be {rule[1]}")
+        elif isinstance(value, int | float) and not isinstance(value, bool):
+            try:
+                finite(str(name), value)
+            except ArgumentError as error:
+                raise ConfigError(f"{key}.{error}") from error
 
 
 def check_runner(config: Any, key: str = "runner") -> None:
@@ -170,8 +134,9 @@ def instantiate(config: Any, prefixes: Iterable[str] = (), key: str | None = Non
     prefixes : iterable of str
         Extra allowed prefixes, e.g. ``["my_lab.stages."]``; ``lfd.`` is always allowed.
     key : str, optional
-        The node's key in the config (``"resample"``): its parameters are checked first (:func:`check_parameters`)
-        and a constructor's error is raised as a :class:`ConfigError` that names it.
+        The node's key in the config (``"resample"``): its values are checked first (:func:`check_parameters`)
+        and a constructor's error is raised as a :class:`ConfigError` that names it (a refused argument as
+        ``<key>.<argument>=<value>: ...``).
     **kwargs
         Passed to :func:`hydra.utils.instantiate` (overrides of the node's parameters).
 
@@ -199,5 +164,5 @@ def instantiate(config: Any, prefixes: Iterable[str] = (), key: str | None = Non
         return hydra_instantiate(config, **kwargs)
     except InstantiationException as error:
         cause = error.__cause__ if error.__cause__ is not None else error
-        named = str(cause).split("=", 1)[0] in config  # "n_components=0: ..." names one of the node's keys
+        named = isinstance(cause, ArgumentError)  # "delta=-1: must be > 0": the argument is the node's key
         raise ConfigError(f"{key}{'.' if named else ': '}{cause}") from cause

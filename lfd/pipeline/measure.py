@@ -18,6 +18,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from lfd._arguments import count, positive
 from lfd.demos import DemoSet
 
 __all__ = ["AlignmentMetrics", "OrientationMetrics", "REFERENCES", "RunTimes", "fastdtw_compiled", "processed_set"]
@@ -114,9 +115,9 @@ class AlignmentMetrics:
     ) -> None:
         self.names = None if names is None else [str(name) for name in names]
         self.against = str(against)
-        self.n_points = None if n_points is None else int(n_points)
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
         self.references = [str(name) for name in references]
-        self.ss_delta = None if ss_delta is None else float(ss_delta)
+        self.ss_delta = None if ss_delta is None else positive("ss_delta", ss_delta)
         self.ss_tolerance_factor = None if ss_tolerance_factor is None else float(ss_tolerance_factor)
         unknown = sorted(set(self.references) - set(REFERENCES))
         if unknown:

@@ -12,6 +12,7 @@ Multiple Demonstrations", IROS 2025 (spatial sampling, Sec. III; optimal delta, 
 
 from __future__ import annotations
 
+from lfd._arguments import count, non_negative, positive
 from lfd.demos import DemoSet
 
 __all__ = ["NoResample", "OptimalSpatialResample", "SpatialResample", "TimeResample"]
@@ -47,7 +48,7 @@ class TimeResample:
     domain = "time"
 
     def __init__(self, n_points: int = 200) -> None:
-        self.n_points = int(n_points)
+        self.n_points = count("n_points", n_points, 2)
 
     def __call__(self, demos: DemoSet) -> DemoSet:
         from lfd.sampling import resample_time
@@ -96,14 +97,12 @@ class SpatialResample:
             raise ValueError(
                 f"spatial sampling: give tolerance ({tolerance}) or tolerance_factor ({tolerance_factor}), not both"
             )
-        if tolerance_factor is not None and not float(tolerance_factor) >= 0.0:
-            raise ValueError(f"spatial sampling: tolerance_factor must be >= 0, got {tolerance_factor!r}")
-        self.delta = float(delta)
-        self.tolerance = None if tolerance is None else float(tolerance)
+        self.delta = positive("delta", delta)
+        self.tolerance = None if tolerance is None else positive("tolerance", tolerance)
         self.include_end = bool(include_end)
-        self.n_points = None if n_points is None else int(n_points)
-        self.tolerance_factor = None if tolerance_factor is None else float(tolerance_factor)
-        self.lam = None if lam is None else float(lam)
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
+        self.tolerance_factor = None if tolerance_factor is None else non_negative("tolerance_factor", tolerance_factor)
+        self.lam = None if lam is None else non_negative("lam", lam)
         if self.lam is not None:
             self.name = "ss_pose"
 
@@ -153,11 +152,11 @@ class OptimalSpatialResample:
         include_end: bool = False,
         n_points: int | None = None,
     ) -> None:
-        self.max_hausdorff = float(max_hausdorff)
-        self.tolerance = float(tolerance)
-        self.delta_start = float(delta_start)
+        self.max_hausdorff = positive("max_hausdorff", max_hausdorff)
+        self.tolerance = positive("tolerance", tolerance)
+        self.delta_start = positive("delta_start", delta_start)
         self.include_end = bool(include_end)
-        self.n_points = None if n_points is None else int(n_points)
+        self.n_points = None if n_points is None else count("n_points", n_points, 2)
 
     def __call__(self, demos: DemoSet) -> DemoSet:
         from lfd.sampling import optimal_delta, resample_arc_length, sample_demo

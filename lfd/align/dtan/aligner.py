@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from lfd._arguments import count
 from lfd.align._grid import common_grid, domain, normalized_parameter
 from lfd.align.base import Aligner, Alignment, as_finite
 from lfd.align.dtan.bernstein import bernstein_resample
@@ -95,11 +96,11 @@ class DTAN(Aligner):
         seed: int = 0,
         progress: bool = False,
     ) -> None:
-        self.n_points = n_points
+        self.n_points = count("n_points", n_points, 2)
         self.n_cells = n_cells
         self.zero_boundary = zero_boundary
         self.n_recurrences = n_recurrences
-        self.epochs = epochs
+        self.epochs = count("epochs", epochs, 1)
         self.lr = lr
         self.loss = loss
         self.smoothness_prior = smoothness_prior
