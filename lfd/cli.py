@@ -208,15 +208,25 @@ def _check_single_resume(config, folder: Path) -> None:
 
 
 def _check_stages(config) -> None:
-    """The parameter checks :func:`lfd.pipeline.instantiate` makes, on every stage node of a job's config."""
-    from lfd.pipeline.instantiate import check_parameters
+    """Build every stage node of a job's config as :func:`lfd.pipeline.instantiate` does, for its checks: a value no
+    stage could use, or an argument its class refuses (``resample.delta=-1: must be > 0``), raises
+    :class:`~lfd.pipeline.instantiate.ConfigError`. Other refusals (a missing file) are the job's to report."""
+    from lfd._arguments import ArgumentError
+    from lfd.pipeline.instantiate import ConfigError, instantiate
 
-    for key in ("dataset", "resample", "align"):
-        if config.get(key) is not None:
-            check_parameters(config[key], key)
-    for name, node in (config.get("metrics") or {}).items():
-        if node is not None:
-            check_parameters(node, f"metrics.{name}")
+    prefixes = list(config.get("allowed_targets") or [])
+    nodes = [(key, config.get(key)) for key in ("dataset", "resample", "align")]
+    nodes += [(f"metrics.{name}", node) for name, node in (config.get("metrics") or {}).items()]
+    for key, node in nodes:
+        if node is None:
+            continue
+        try:
+            instantiate(node, prefixes=prefixes, key=key)
+        except ConfigError as error:
+            if error.__cause__ is None or isinstance(error.__cause__, ArgumentError):
+                raise
+        except ValueError:  # a target outside the allow-list: the job reports it
+            pass
 
 
 def _check_jobs(config, jobs: list[list[str]] | None, folder: Path, resume: bool) -> None:

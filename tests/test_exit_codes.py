@@ -19,7 +19,7 @@ import psutil
 import pytest
 from test_reliability_cli import FAST, LFD, _alive, _lfd, _start, _wait_for
 
-from lfd.pipeline.instantiate import ConfigError, check_parameters, check_runner
+from lfd.pipeline.instantiate import ConfigError, check_runner, instantiate
 
 EXPORT = [sys.executable, "-c", "from lfd.cli import export_main; export_main()"]
 
@@ -32,7 +32,7 @@ EXPORT = [sys.executable, "-c", "from lfd.cli import export_main; export_main()"
 ])
 def test_a_value_that_is_not_a_number_is_refused_by_its_key(value, message):
     with pytest.raises(ConfigError) as refused:
-        check_parameters({"delta": value}, "resample")
+        instantiate({"_target_": "lfd.pipeline.SpatialResample", "delta": value}, key="resample")
     assert str(refused.value) == message
 
 

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from lfd._arguments import count
 from lfd.demos import DemoSet
 
 __all__ = ["LoadAutolab", "LoadLasa", "LoadLerobot", "LoadRecordings", "LoadRosbag", "LoadSynthetic"]
@@ -95,11 +96,13 @@ class LoadSynthetic:
     def __init__(
         self, n_sets: int = 1, n_demos: int = 6, seed: int = 0, paths: Sequence[str] | None = None, **options: Any
     ) -> None:
-        self.n_sets = int(n_sets)
-        self.n_demos = int(n_demos)
+        self.n_sets = count("n_sets", n_sets, 1)
+        self.n_demos = count("n_demos", n_demos, 1)
         self.seed = int(seed)
         self.paths = None if paths is None else [str(path) for path in paths]
         self.options = dict(options)
+        if "n_samples" in self.options:
+            self.options["n_samples"] = count("n_samples", self.options["n_samples"], 2)
         if self.paths is not None and (self.n_sets != 1 or "path" in self.options):
             raise ValueError("synthetic dataset: give paths (one group each) or path with n_sets, not both")
 

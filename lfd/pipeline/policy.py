@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from lfd._arguments import positive
 from lfd.demos import Demo, DemoSet
 
 __all__ = ["ACT_OPTIONS", "PolicyRollout"]
@@ -95,7 +96,8 @@ class PolicyRollout:
         if phase not in ENVIRONMENT_KINDS:
             raise ValueError(f"metrics.policy.phase must be one of {ENVIRONMENT_KINDS}, got {phase!r}")
         self.phase, self.fps, self.steps, self.batch_size = phase, int(fps), int(steps), int(batch_size)
-        self.seed, self.tolerance, self.rollout_factor = int(seed), float(tolerance), float(rollout_factor)
+        self.seed, self.rollout_factor = int(seed), float(rollout_factor)
+        self.tolerance = positive("tolerance", tolerance)
         self.threads = int(threads)
         self.act = {**ACT_OPTIONS, **dict(act or {})}
 
