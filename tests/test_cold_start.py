@@ -125,8 +125,9 @@ def test_cache_lives_in_a_folder_per_lfd_and_numba_version(tmp_path):
     cache = tmp_path / "missing" / "cache"  # created on first use
     stats, _ = _python(VALIDATE, cache)
     assert stats == {"hits": 0, "misses": 1}
-    folder = cache / f"lfd-{version('lfd')}-numba-{numba.__version__}"
-    assert [path.name for path in cache.iterdir()] == [folder.name]
+    (folder,) = cache.iterdir()
+    assert re.fullmatch(rf"lfd-{re.escape(version('lfd'))}-numba-{re.escape(numba.__version__)}-[0-9a-f]{{16}}",
+                        folder.name), folder.name
     assert {path.name.split("-")[0] for path in _index_files(folder)} == {"demos._all_good", "demos.first_problems"}
     assert _python(VALIDATE, cache)[0] == {"hits": 1, "misses": 0}
     # another lfd version reads another folder (the name above); an index that another numba wrote is never read
@@ -137,6 +138,120 @@ def test_cache_lives_in_a_folder_per_lfd_and_numba_version(tmp_path):
             rest = handle.read()
         index.write_bytes(pickle.dumps("0.0.0") + rest)
     assert _python(VALIDATE, cache)[0] == {"hits": 0, "misses": 1}
+
+
+def _checkout(tmp_path) -> Path:
+    """A second checkout of lfd whose kernel sources differ from this one's by a comment in lfd/demos.py."""
+    other = tmp_path / "other-checkout"
+    shutil.copytree(ROOT / "lfd", other / "lfd", ignore=shutil.ignore_patterns("__pycache__"))
+    with open(other / "lfd" / "demos.py", "a") as handle:
+        handle.write("\n# another checkout's edit\n")
+    return other
+
+
+def _python_in(checkout: Path, code: str, cache: Path):
+    """Run ``code`` with the lfd of ``checkout`` (first on the path, and the working folder); stdout's last line as
+    JSON."""
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(checkout)}
+    done = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
+                          env=environment, cwd=checkout, timeout=300)
+    assert done.returncode == 0, done.stderr
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+#: :data:`VALIDATE` that also prints which lfd ran and its cache folder.
+VALIDATE_WHERE = VALIDATE.replace("print(json.dumps({", """from lfd._cache import cache_folder
+print(json.dumps({"lfd": lfd.__file__, "folder": str(cache_folder()), """)
+#: A child that prints which lfd it imports and its cache folder (importing lfd marks that folder used).
+WHERE = """
+import json, lfd
+from lfd._cache import cache_folder
+print(json.dumps({"lfd": lfd.__file__, "folder": str(cache_folder())}))
+"""
+
+
+def test_checkouts_with_other_kernel_sources_keep_their_own_folders(tmp_path):
+    """Two checkouts of one lfd version whose kernel sources differ, used in turn on one cache root: each compiles
+    once into its own folder, and neither's later runs compile again (in one shared folder each would have replaced
+    the other's entries, and each run would compile); a third copy of this checkout's sources uses its entries."""
+    cache, other = tmp_path / "cache", _checkout(tmp_path)
+    runs = [_python_in(checkout, VALIDATE_WHERE, cache) for checkout in (ROOT, other, ROOT, other)]
+    assert [Path(run["lfd"]).parent for run in runs] == [ROOT / "lfd", other / "lfd"] * 2
+    assert [{"hits": run["hits"], "misses": run["misses"]} for run in runs] == (
+        [{"hits": 0, "misses": 1}] * 2 + [{"hits": 1, "misses": 0}] * 2)
+    here, there = runs[0]["folder"], runs[1]["folder"]
+    assert here != there and [run["folder"] for run in runs] == [here, there] * 2
+    assert sorted(path.name for path in cache.iterdir()) == sorted([Path(here).name, Path(there).name])
+    clone = tmp_path / "clone"  # the same sources in a third place: a fresh clone of this commit
+    shutil.copytree(ROOT / "lfd", clone / "lfd", ignore=shutil.ignore_patterns("__pycache__"))
+    run = _python_in(clone, VALIDATE_WHERE, cache)
+    assert Path(run["lfd"]).parent == clone / "lfd" and run["folder"] == here and run["hits"] == 1
+
+
+#: A process of the other checkout that imports lfd (which marks its cache folder used) and stays alive until a file
+#: appears, then says whether its folder's entry is still there.
+WAITING = """
+import json, os, time, lfd
+from lfd._cache import cache_folder
+open(READY, "w").close()
+while not os.path.exists(GO):
+    time.sleep(0.01)
+print(json.dumps((cache_folder() / "lfd" / "entry.nbi").read_text()))
+"""
+
+
+def _age(folder: Path, seconds: float) -> None:
+    """Make a folder and its sub-folders look unused for ``seconds``."""
+    then = time.time() - seconds
+    for path in (folder, *[path for path in folder.rglob("*") if path.is_dir()]):
+        os.utime(path, (then, then))
+
+
+def test_stale_cache_folders_are_pruned_and_one_in_use_is_kept(tmp_path):
+    """``python -m lfd.warm``'s pruning (lfd._cache.prune_stale, run in real processes): of lfd's folders in the
+    root, it removes those unused for a day, never this checkout's, never one that a running process of another
+    checkout has marked used, never anything in the root that is not of lfd's naming."""
+    from lfd._cache import STALE_AFTER
+
+    cache, other = tmp_path / "cache", _checkout(tmp_path)
+    mine, theirs = (Path(_python_in(checkout, WHERE, cache)["folder"]) for checkout in (ROOT, other))
+    old_version = cache / "lfd-0.0.1-numba-0.50.0"  # written before the folders were stamped
+    foreign = cache / "tslearn_0123abcd"  # numba's cache of another package under NUMBA_CACHE_DIR
+    for folder in (mine, theirs, old_version, foreign):
+        (folder / "lfd").mkdir(parents=True)
+        (folder / "lfd" / "entry.nbi").write_text(folder.name)
+        _age(folder, 2 * STALE_AFTER)
+    interrupted = cache / ".lfd-removing-1-0a"  # a removal that was killed half-way
+    (interrupted / "lfd").mkdir(parents=True)
+
+    ready, go = tmp_path / "ready", tmp_path / "go"
+    code = WAITING.replace("READY", repr(str(ready))).replace("GO", repr(str(go)))
+    environment = {**os.environ, "NUMBA_CACHE_DIR": str(cache), "PYTHONPATH": str(other)}
+    running = subprocess.Popen([sys.executable, "-c", code], cwd=other, env=environment, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.time() + 120
+        while not ready.exists() and running.poll() is None and time.time() < deadline:
+            time.sleep(0.05)
+        assert ready.exists(), running.communicate()[1] if running.poll() is not None else "no start in 120 s"
+        prune = """
+            import json
+            from lfd._cache import prune_stale
+            print(json.dumps([path.name for path in prune_stale()]))
+        """
+        assert _python_in(ROOT, prune, cache) == [old_version.name]
+        assert sorted(path.name for path in cache.iterdir()) == sorted([mine.name, theirs.name, foreign.name])
+        go.touch()
+        out, err = running.communicate(timeout=120)
+        assert running.returncode == 0, err
+        assert json.loads(out.strip().splitlines()[-1]) == theirs.name
+    finally:
+        running.kill()
+        running.wait()
+    # a day later, no process of the other checkout has run: its folder goes; this checkout's stays, used or not
+    later = prune.replace("prune_stale()", f"prune_stale(now={time.time() + 2 * STALE_AFTER!r})")
+    assert _python_in(ROOT, later, cache) == [theirs.name]
+    assert sorted(path.name for path in cache.iterdir()) == sorted([mine.name, foreign.name])
 
 
 def test_stamp_covers_every_file_that_defines_a_kernel(tmp_path):

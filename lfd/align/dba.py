@@ -125,7 +125,9 @@ def update(series, paths: list[np.ndarray], n_points: int) -> np.ndarray:
     matrices: dict[int, np.ndarray] = {}  # one zero matrix per series length, its path's ones cleared after use
     for path, x in zip(paths, series, strict=True):
         x = np.asarray(x, dtype=np.float64)
-        warping = matrices.setdefault(x.shape[0], np.zeros((n_points, x.shape[0])))
+        if x.shape[0] not in matrices:
+            matrices[x.shape[0]] = np.zeros((n_points, x.shape[0]))
+        warping = matrices[x.shape[0]]
         warping[path[:, 0], path[:, 1]] = 1.0
         sums += warping.dot(x)
         warping[path[:, 0], path[:, 1]] = 0.0
