@@ -1,22 +1,31 @@
 """Where numba keeps lfd's compiled kernels: compiled once per machine, loaded by every later process.
 
-Every lfd kernel is ``numba.njit(cache=True)``. Its compiled code goes to one folder per lfd and numba version::
+Every lfd kernel is ``numba.njit(cache=True)``. Its compiled code goes to one folder per lfd version, numba version
+and kernel sources::
 
-    $NUMBA_CACHE_DIR/lfd-<lfd version>-numba-<numba version>/    when NUMBA_CACHE_DIR is set
-    $XDG_CACHE_HOME/lfd/lfd-<lfd version>-numba-<numba version>/  otherwise (~/.cache/lfd/...)
+    $NUMBA_CACHE_DIR/lfd-<lfd version>-numba-<numba version>-<stamp>/    when NUMBA_CACHE_DIR is set
+    $XDG_CACHE_HOME/lfd/lfd-<lfd version>-numba-<numba version>-<stamp>/  otherwise (~/.cache/lfd/...)
 
-inside it one sub-folder per package of lfd (``lfd.sampling``, ...), and in that numba's own files
+``<stamp>`` is the start of :func:`sources_stamp`, one hash of every lfd source file that defines a kernel. Inside
+the folder, one sub-folder per package of lfd (``lfd.sampling``, ...), and in that numba's own files
 (``<module>.<function>-<line>.py312.nbi`` the index, ``.N.nbc`` the code). :func:`cache_folder` names it. Two
-checkouts of the same sources share the entries (a CI clone uses what set-up compiled for the same commit); two with
-different sources replace each other's (the stamp below tells them apart), never mixing them.
+checkouts of the same sources share one folder (a CI clone uses what set-up compiled for the same commit); two with
+different sources use two folders, so neither replaces the other's entries, and ``python -m lfd.warm --if-needed``
+(its marker lives in the folder) never takes one checkout's warm-up for the other's.
 ``scripts/setup.sh`` fills it once after install (:mod:`lfd.warm`).
 
 What this adds to numba's ``cache=True``:
 
 - **Versions.** A cache written by another lfd or numba is never read: the folder names both versions, and numba's
-  index records its own. Each index is stamped with one hash of every lfd source file that defines a kernel, not
-  only the kernel's own file, so a kernel that calls a kernel of another file (pose SS calls the angle of
+  index records its own. Each index is stamped with :func:`sources_stamp` too (the folder's stamp in full), not
+  numba's per-file stamp, so a kernel that calls a kernel of another file (pose SS calls the angle of
   :mod:`lfd.metrics.geometry`) is compiled again when either changes; numba's per-file stamp would keep the stale one.
+- **Stale folders.** Every ``import lfd`` marks its folder used (its modification time, when the folder exists and
+  can be written). :func:`prune_stale` (run by ``python -m lfd.warm``) removes, in the same root, the folders of lfd's
+  naming (``lfd-*-numba-*``) of other versions or sources that no process has used for :data:`STALE_AFTER` seconds
+  (a day): a checkout in use, even beside another one, marks its folder at each process start and keeps it; a
+  process that outlives the day and finds its folder gone compiles in memory or fills a new one. Nothing else in
+  the root (numba's caches of other packages under ``NUMBA_CACHE_DIR``) is touched.
 - **Concurrent writers.** Two processes that compile different signatures of one kernel at once (two sweep workers on
   an empty cache) could otherwise both claim data file ``.1.nbc`` in one index, and one index entry would then point
   at the other's code. Each write here holds an exclusive ``flock`` on the folder's ``.lfd-lock`` file, and writes
@@ -39,6 +48,9 @@ import inspect
 import itertools
 import os
 import re
+import shutil
+import time
+import uuid
 import warnings
 from pathlib import Path
 
@@ -51,6 +63,14 @@ except ImportError:  # pragma: no cover - Windows: numba's own writes (rename in
 PACKAGE = Path(__file__).resolve().parent
 #: The lock file of each cache sub-folder, held by every write.
 LOCK_NAME = ".lfd-lock"
+#: How many hex digits of :func:`sources_stamp` the folder's name holds.
+STAMP_DIGITS = 16
+#: A cache folder of lfd's naming (any version, any stamp, or none: the names before the stamp), and the name that
+#: :func:`prune_stale` gives one while it removes it.
+FOLDER_NAME = re.compile(r"lfd-[^/]+-numba-[^/]+")
+REMOVING = ".lfd-removing-"
+#: Seconds without use after which :func:`prune_stale` removes another version's or other sources' folder.
+STALE_AFTER = 24 * 3600.0
 
 
 class CacheWarning(UserWarning):
@@ -63,15 +83,81 @@ def cache_folder() -> Path:
     Returns
     -------
     pathlib.Path
-        ``<root>/lfd-<lfd version>-numba-<numba version>``; ``<root>`` is ``NUMBA_CACHE_DIR`` (numba's
-        ``config.CACHE_DIR``) when set, else ``$XDG_CACHE_HOME/lfd`` or ``~/.cache/lfd``. It may not exist yet.
+        ``<root>/lfd-<lfd version>-numba-<numba version>-<stamp>``, the stamp the first :data:`STAMP_DIGITS` hex
+        digits of :func:`sources_stamp`; ``<root>`` is :func:`cache_root`. It may not exist yet.
     """
     import numba
 
     from lfd import __version__
 
+    return cache_root() / f"lfd-{__version__}-numba-{numba.__version__}-{sources_stamp()[:STAMP_DIGITS]}"
+
+
+def cache_root() -> Path:
+    """The folder that holds :func:`cache_folder`: ``NUMBA_CACHE_DIR`` (numba's ``config.CACHE_DIR``) when set, else
+    ``$XDG_CACHE_HOME/lfd`` or ``~/.cache/lfd``."""
+    import numba
+
     root = numba.config.CACHE_DIR or os.path.join(os.environ.get("XDG_CACHE_HOME") or "~/.cache", "lfd")
-    return Path(root).expanduser() / f"lfd-{__version__}-numba-{numba.__version__}"
+    return Path(root).expanduser()
+
+
+def mark_used() -> None:
+    """Set the modification time of :func:`cache_folder` to now, when it exists and can be written (else nothing):
+    :func:`prune_stale` keeps a folder that a process used within :data:`STALE_AFTER`."""
+    with contextlib.suppress(OSError):
+        os.utime(cache_folder())
+
+
+def _last_use(folder: Path) -> float:
+    """The latest modification time of a cache folder and its package sub-folders (a write of numba's files changes
+    the sub-folder's; :func:`mark_used`, the folder's)."""
+    times = [folder.stat().st_mtime]
+    with os.scandir(folder) as entries:
+        times.extend(entry.stat().st_mtime for entry in entries if entry.is_dir(follow_symlinks=False))
+    return max(times)
+
+
+def prune_stale(now: float | None = None) -> list[Path]:
+    """Remove the cache folders of lfd's naming in :func:`cache_root`, other than this process's, that no process
+    has used for :data:`STALE_AFTER` seconds, and what an interrupted removal left.
+
+    Each folder is first renamed (atomically) to a ``.lfd-removing-`` name, then deleted, so no process sees it half
+    deleted under its own name; a folder that another process renames or removes first is skipped. Errors (a
+    read-only root, a folder in use by another user) leave the folder as it is.
+
+    Parameters
+    ----------
+    now : float, optional
+        The time to measure ages from, in seconds since the epoch (default: ``time.time()``).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The folders removed, by their names before removal.
+    """
+    now = time.time() if now is None else now
+    root, current = cache_root(), cache_folder().name
+    removed = []
+    try:
+        entries = sorted(root.iterdir())
+    except OSError:
+        return removed
+    for folder in entries:
+        try:
+            if folder.name.startswith(REMOVING):  # an interrupted removal, or one that another process runs now
+                shutil.rmtree(folder, ignore_errors=True)
+                continue
+            if (folder.name == current or not FOLDER_NAME.fullmatch(folder.name) or folder.is_symlink()
+                    or not folder.is_dir() or now - _last_use(folder) < STALE_AFTER):
+                continue
+            doomed = root / f"{REMOVING}{os.getpid()}-{uuid.uuid4().hex}"
+            folder.rename(doomed)
+        except OSError:  # gone already (another process pruned it), or not ours to remove
+            continue
+        shutil.rmtree(doomed, ignore_errors=True)
+        removed.append(folder)
+    return removed
 
 
 #: A line that defines a compiled function: a numba decorator.
@@ -120,7 +206,8 @@ def _locked(folder: str):
 
 
 def install_numba_cache() -> None:
-    """Make numba cache lfd's kernels as the module docstring says; call before any lfd kernel is defined."""
+    """Make numba cache lfd's kernels as the module docstring says, and mark the folder used (:func:`mark_used`);
+    call before any lfd kernel is defined."""
     from numba.core import caching, dispatcher
 
     if getattr(dispatcher.FunctionCache, "lfd", False):
@@ -193,9 +280,10 @@ def install_numba_cache() -> None:
                 _warn_once(self._cache_path, error)
 
     dispatcher.FunctionCache = FunctionCache
+    mark_used()
 
 
 __all__ = [
-    "KERNEL_LINE", "LOCK_NAME", "PACKAGE", "CacheWarning", "cache_folder", "install_numba_cache", "kernel_sources",
-    "sources_stamp",
+    "FOLDER_NAME", "KERNEL_LINE", "LOCK_NAME", "PACKAGE", "STALE_AFTER", "STAMP_DIGITS", "CacheWarning", "cache_folder",
+    "cache_root", "install_numba_cache", "kernel_sources", "mark_used", "prune_stale", "sources_stamp",
 ]

@@ -2,6 +2,8 @@
 
     python -m lfd.warm [--if-needed]   # scripts/setup.sh runs it; --if-needed: nothing when already warm
 
+Either way it first removes the cache folders that no process has used for a day (:func:`lfd._cache.prune_stale`).
+
 Each function of :data:`WARM_UPS` calls lfd's public functions on small data of the kinds a run gives them (LASA
 Angle in 2-D, AutoLab 17 in 3-D, a synthetic pose recording; readonly float64 arrays, as :class:`lfd.Demo` holds
 them), so every kernel is compiled for the signatures that runs use. A kernel compiled for another signature (another
@@ -206,17 +208,20 @@ def _marker():
 
 
 def main(argv: list[str] | None = None) -> int:
-    """``python -m lfd.warm [--if-needed]``: fill the cache; exit 1 when a kernel stayed uncompiled."""
+    """``python -m lfd.warm [--if-needed]``: remove stale cache folders, fill the cache; exit 1 when a kernel stayed
+    uncompiled."""
     import argparse
     import logging
     import warnings
 
-    from lfd._cache import CacheWarning, cache_folder
+    from lfd._cache import CacheWarning, cache_folder, prune_stale
 
     parser = argparse.ArgumentParser(prog="python -m lfd.warm", description=__doc__.splitlines()[0])
     parser.add_argument("--if-needed", action="store_true",
                         help="do nothing when the cache was already warmed for these sources")
     arguments = parser.parse_args(argv)
+    for folder in prune_stale():
+        print(f"lfd.warm: removed {folder}, a kernel cache that no process had used for a day")
     if arguments.if_needed and _marker().is_file():
         return 0
     logging.getLogger("lfd").setLevel(logging.ERROR)  # the short warm-up fits do not converge, and need not
