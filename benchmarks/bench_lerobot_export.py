@@ -56,7 +56,8 @@ def main() -> None:
 
     import lerobot.datasets.lerobot_dataset  # noqa: F401 - import cost kept out of the timing
 
-    from lfd.datasets import export_lerobot, make_comanipulation
+    from lfd.datasets import make_comanipulation
+    from lfd.lerobot import export_lerobot
 
     demos = make_comanipulation(n_demos=args.n_demos, n_samples=args.n_samples, seed=0)
     demos = demos.replace_demos(demos.demos, meta={})  # no unit: the same features as the plain loop

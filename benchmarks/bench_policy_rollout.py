@@ -10,7 +10,7 @@ synthetic co-manipulation set (6 demos of a known path with pauses, speed change
 data's and lerobot's training seed) is spatially sampled, its GMR barycenter computed, and
 :class:`lfd.pipeline.policy.PolicyRollout` trains a stock LeRobot ACT policy for each phase variable on the *same
 frames* (each demo's own timing; only ``observation.environment_state`` differs: s / S or t / T) and rolls it out
-closed loop from every demo's start, the environment state computed at run time (:mod:`lfd.online.environment`).
+closed loop from every demo's start, the environment state computed at run time (:mod:`lfd.lerobot.environment`).
 
 Reported, per arm: d_H (unit m) of the rollouts to the true path and to the demo each started from, and the success
 rate (the rollout ends within ``--tolerance`` of the true goal), as mean and 95 % t interval over seeds; beside them
@@ -81,7 +81,7 @@ def render(table) -> str:
         f"path, `{DATA['path']}`, pauses, speed changes, 1 mm noise; SS at {DELTA} m; {int(first['policy_steps'])} "
         "training steps), the two arms on the same frames (each demo's own timing) and differing only in "
         "`observation.environment_state`: arc-length phase s / S, or time phase t / T. Closed loop from every demo's "
-        "start, the state computed at run time (`lfd.online.environment`). d_H in m; success: the rollout ends "
+        "start, the state computed at run time (`lfd.lerobot.environment`). d_H in m; success: the rollout ends "
         "within the tolerance of the true goal. Mean and 95 % t interval over "
         f"{len(seeds)} seeds ({', '.join(str(seed) for seed in seeds)}).",
         "",

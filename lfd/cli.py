@@ -747,9 +747,9 @@ def report_main(argv: list[str] | None = None) -> None:
 
 
 def export_main(argv: list[str] | None = None) -> None:
-    """``lfd-export``: write demonstrations as a LeRobot dataset (see :mod:`lfd.datasets.lerobot_export`)."""
+    """``lfd-export``: write demonstrations as a LeRobot dataset (see :mod:`lfd.lerobot.command`)."""
     signal.signal(signal.SIGTERM, _raise_interrupt)  # as Ctrl-C: the export removes its lock and partial folder
-    from lfd.datasets.lerobot_export import export_main as export
+    from lfd.lerobot.command import export_main as export
 
     run_command("lfd-export", lambda: export(argv))
 

@@ -93,7 +93,7 @@ def test_every_readme_name_imports_as_documented():
         assert _resolve(name) is not None, name
 
 
-@pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.metrics",
+@pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.lerobot", "lfd.metrics",
                                      "lfd.pipeline", "lfd.report", "lfd.sampling"])
 def test_every_exported_name_is_the_one_its_module_defines(package):
     module = importlib.import_module(package)

@@ -233,7 +233,8 @@ def test_sigterm_to_lfd_export_prints_its_line_and_leaves_no_lock_nor_partial_fo
 
 def test_after_a_sigkill_during_overwrite_a_refused_export_still_clears_lock_and_partial(tmp_path):
     from lfd.datasets import make_comanipulation
-    from lfd.datasets.lerobot_export import export_lerobot, export_main
+    from lfd.lerobot import export_lerobot
+    from lfd.lerobot.command import export_main
 
     target = tmp_path / "data"
     export_lerobot(make_comanipulation(n_demos=2, n_samples=60, seed=0), target)
@@ -256,7 +257,7 @@ def test_after_a_sigkill_during_overwrite_a_refused_export_still_clears_lock_and
 
 def test_an_export_lock_of_a_live_but_unrelated_pid_is_stale(tmp_path):
     from lfd.datasets import make_comanipulation
-    from lfd.datasets.lerobot_export import export_lerobot
+    from lfd.lerobot import export_lerobot
 
     target = tmp_path / "data"
     _lock(target).write_text(f"{os.getppid()} 1.0\n")  # a live PID, started at another time than the lock says

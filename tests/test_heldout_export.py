@@ -14,7 +14,7 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")  # before lerobot / huggingface_hub
 import numpy as np
 import pytest
 
-from lfd.datasets.lerobot_export import export_lerobot
+from lfd.lerobot import export_lerobot
 from lfd.demos import Demo, DemoSet
 
 FPS = 20

@@ -18,8 +18,8 @@ import pytest
 import lfd
 from lfd.align import Euclidean
 from lfd.datasets import load_autolab, load_lasa, make_comanipulation
-from lfd.datasets.lerobot_export import barycenter_demo, export_lerobot, export_main
-from lfd.datasets.lerobot_import import load_lerobot
+from lfd.lerobot import barycenter_demo, export_lerobot, load_lerobot
+from lfd.lerobot.command import export_main
 from lfd.demos import DemoError, DemoSet
 from lfd.retime import resample_at_rate, retime_set
 
@@ -304,7 +304,7 @@ GROUPING = textwrap.dedent("""
     from pathlib import Path
     import numpy as np
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
-    from lfd.datasets import load_lerobot
+    from lfd.lerobot import load_lerobot
 
     root = Path(sys.argv[1])
     features = {"observation.state": {"dtype": "float32", "shape": (2,), "names": ["x", "y"]}}

@@ -1,6 +1,6 @@
 """Every frame of every LeRobot export, last frame included, read back with lerobot's own reader.
 
-Oracles written here from the export's contract (lfd.datasets.lerobot_export's docstring, LeRobot v3.0): state is the
+Oracles written here from the export's contract (lfd.lerobot.export's docstring, LeRobot v3.0): state is the
 position; ``action="position"`` is the next position and the last frame its own; ``action="velocity"`` is the
 central difference ``(x[i+1] - x[i-1]) / (t[i+1] - t[i-1])``, one-sided at both ends; ``timestamp = frame / fps``.
 """
@@ -17,7 +17,7 @@ import pytest
 import lfd
 from lfd.align import Euclidean
 from lfd.datasets import make_comanipulation
-from lfd.datasets.lerobot_export import barycenter_demo, export_lerobot
+from lfd.lerobot import barycenter_demo, export_lerobot
 from lfd.retime import retime_set
 
 FPS = 100

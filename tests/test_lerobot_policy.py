@@ -14,7 +14,8 @@ import pytest
 import torch
 
 import lfd
-from lfd.datasets import export_lerobot, load_lasa
+from lfd.datasets import load_lasa
+from lfd.lerobot import export_lerobot
 from lfd.retime import retime_set
 
 # Small networks and few steps: the test shows that lerobot's own entry point accepts the export, not a good policy.

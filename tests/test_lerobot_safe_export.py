@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from lfd.datasets import make_comanipulation
-from lfd.datasets.lerobot_export import export_lerobot, export_main
-from lfd.datasets.lerobot_import import load_lerobot
+from lfd.lerobot import export_lerobot, load_lerobot
+from lfd.lerobot.command import export_main
 
 
 def partials(target: Path) -> list[Path]:

@@ -1,4 +1,4 @@
-"""The run-time environment state (lfd.online.environment) against the exported column, and a closed loop of a stock
+"""The run-time environment state (lfd.lerobot.environment) against the exported column, and a closed loop of a stock
 LeRobot ACT policy fed that state. Oracle of the replay: the column lerobot's reader returns from the export's
 files; of the closed loop: a brute-force projection onto every segment of the skill (numpy, the skill does not cross
 itself) and the distance to its last point."""
@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 import lfd
-from lfd.datasets import export_lerobot, load_lasa
-from lfd.online.environment import PhasePolicy, RuntimeEnvironmentState
+from lfd.datasets import load_lasa
+from lfd.lerobot import RuntimeEnvironmentState, export_lerobot
+from lfd.online.environment import PhasePolicy
 from lfd.retime import retime_set
 
 FPS = 20
@@ -65,7 +66,7 @@ def act(angle, tmp_path_factory):
     from lerobot.scripts import lerobot_train
 
     from lfd.align import Euclidean
-    from lfd.datasets import barycenter_demo
+    from lfd.lerobot import barycenter_demo
 
     barycenter = barycenter_demo(angle, Euclidean(), FPS)
     root = export_lerobot(angle, tmp_path_factory.mktemp("act") / "angle", environment_state="arc_length",

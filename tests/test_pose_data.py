@@ -13,8 +13,8 @@ from scipy.spatial.transform import Rotation
 
 from lfd import sample_set
 from lfd.align import Euclidean
-from lfd.datasets import export_lerobot, load_lerobot, make_comanipulation, true_orientation
-from lfd.datasets.lerobot_export import barycenter_demo
+from lfd.datasets import make_comanipulation, true_orientation
+from lfd.lerobot import barycenter_demo, export_lerobot, load_lerobot
 from lfd.retime import ConstantFeedRate, retime_set
 
 

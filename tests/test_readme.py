@@ -111,7 +111,7 @@ def _command_lines(program: str) -> list[str]:
 
 
 def test_every_lfd_export_line_parses():
-    from lfd.datasets.lerobot_export import _parser
+    from lfd.lerobot.command import _parser
 
     lines = _command_lines("lfd-export")
     assert len(lines) >= 3

@@ -112,7 +112,7 @@ def test_lfd_export_recordings(skills, tmp_path):
     """``lfd-export recordings FOLDER OUT`` after spatial sampling: one episode per file, every group a task."""
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from lfd.datasets.lerobot_export import export_main
+    from lfd.lerobot.command import export_main
 
     folder, _ = skills
     target = tmp_path / "out"

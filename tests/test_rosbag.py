@@ -371,7 +371,7 @@ def test_lfd_export_rosbag_gives_a_lerobot_dataset(bags, tmp_path):
     """One command: bag -> pauses split -> SS at 5 mm -> 0.1 m/s at 100 Hz -> LeRobot; LeRobotDataset opens it."""
     from lerobot.datasets.lerobot_dataset import LeRobotDataset
 
-    from lfd.datasets.lerobot_export import export_main
+    from lfd.lerobot.command import export_main
 
     target = tmp_path / "from_bag"
     export_main(["rosbag", str(bags["ros1"]), str(target), "--topic", "/ee_pose", "--ss", "0.005",

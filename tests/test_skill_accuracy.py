@@ -124,7 +124,7 @@ def test_default_barycenter_of_noisy_circles_with_pauses_is_within_3_mm(tmp_path
 
 def test_lfd_export_barycenter_alone_is_the_default_skill():
     from lfd.align import SoftDTW
-    from lfd.datasets.lerobot_export import DEFAULT_BARYCENTER, _aligner, _parser
+    from lfd.lerobot.command import DEFAULT_BARYCENTER, _aligner, _parser
 
     parser = _parser()
     args = parser.parse_args(["lasa", "out", "--ss", "0.005", "--barycenter"])

@@ -9,7 +9,7 @@ import json
 import numpy as np
 import pytest
 
-from lfd.datasets import export_lerobot, load_lerobot
+from lfd.lerobot import export_lerobot, load_lerobot
 from lfd.demos import DemoSet
 from test_lerobot import lerobot_dataset
 

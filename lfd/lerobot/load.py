@@ -2,9 +2,9 @@
 
 Each episode becomes a :class:`~lfd.demos.Demo`: ``t`` from the ``timestamp`` column (s), ``x`` from a 1-D numeric
 state feature (``observation.state`` by default), ``s`` from ``observation.arc_length`` when the dataset has it (as
-written by :func:`lfd.datasets.lerobot_export.export_lerobot`), and ``q`` from the state's last four dimensions when
-they are named :data:`QUATERNION_NAMES` (a pose state, xyz + quaternion). Episodes are grouped by task into one
-:class:`~lfd.demos.DemoSet` per task, so every pipeline stage runs on a user's LeRobot data.
+written by :func:`lfd.lerobot.export_lerobot`), and ``q`` from the state's last four dimensions when they are named
+:data:`~lfd.lerobot.features.QUATERNION_NAMES` (a pose state, xyz + quaternion). Episodes are grouped by task into
+one :class:`~lfd.demos.DemoSet` per task, so every pipeline stage runs on a user's LeRobot data.
 
 The metadata is read by lerobot's :class:`~lerobot.datasets.dataset_metadata.LeRobotDatasetMetadata`, the frames by
 pyarrow from the data parquet files, a handful of columns only: no video is opened, needed or downloaded, so a
@@ -21,13 +21,10 @@ from pathlib import Path
 import numpy as np
 
 from lfd.demos import Demo, DemoError, DemoSet
+from lfd.lerobot.features import ACTION, ARC_LENGTH, ENVIRONMENT, QUATERNION_NAMES, STATE
 
-__all__ = ["QUATERNION_NAMES", "load_lerobot", "split_pose"]
+__all__ = ["load_lerobot", "split_pose"]
 
-#: Names of the orientation part of a pose state, after the positions' names: a unit quaternion, scalar last.
-QUATERNION_NAMES = ("qx", "qy", "qz", "qw")
-
-_ARC_LENGTH = "observation.arc_length"
 _NUMERIC = ("float16", "float32", "float64", "int8", "int16", "int32", "int64", "uint8", "uint16", "uint32")
 _REPO_ID = re.compile(r"[A-Za-z0-9][\w.-]*/[\w.-]*[A-Za-z0-9_]")  # namespace/name, as the Hub spells it
 
@@ -168,7 +165,7 @@ def load_lerobot(
         ``robot_type``, ``names`` (``{"observation.state": ..., "action": ...}``, the dimension names the dataset
         gives), ``unit`` (the state's ``info["unit"]``, or None) and ``modes`` (``{"action": ...,
         "observation.environment_state": ...}``: what lfd's export stored them to hold, None for a dataset that lfd
-        did not write), which a re-export with :func:`~lfd.datasets.export_lerobot` writes back.
+        did not write), which a re-export with :func:`~lfd.lerobot.export_lerobot` writes back.
     """
     import pyarrow as pa
     import pyarrow.parquet as pq
@@ -182,8 +179,8 @@ def load_lerobot(
     episodes = _check_episodes(episodes, meta.total_episodes, where)
     files = _data_files(meta, repo_id, local, hub, episodes if episodes is not None else range(meta.total_episodes))
 
-    with_arc = _ARC_LENGTH in meta.features
-    columns = ["episode_index", "frame_index", "timestamp", "task_index", state_key] + [_ARC_LENGTH] * with_arc
+    with_arc = ARC_LENGTH in meta.features
+    columns = ["episode_index", "frame_index", "timestamp", "task_index", state_key] + [ARC_LENGTH] * with_arc
     filters = None if episodes is None else [("episode_index", "in", episodes)]
     table = pa.concat_tables([pq.read_table(path, columns=columns, filters=filters) for path in files])
     episode_index = table.column("episode_index").to_numpy()
@@ -191,7 +188,7 @@ def load_lerobot(
     positions, orientations = split_pose(_column(table, state_key, n_dims, where)[order],
                                          meta.features[state_key].get("names"))
     times = table.column("timestamp").to_numpy().astype(np.float64)[order]
-    arcs = _column(table, _ARC_LENGTH, 1, where)[order, 0] if with_arc else None
+    arcs = _column(table, ARC_LENGTH, 1, where)[order, 0] if with_arc else None
     task_index = table.column("task_index").to_numpy()[order]
     episode_index = episode_index[order]
     starts = np.flatnonzero(np.diff(episode_index, prepend=-1))
@@ -217,11 +214,10 @@ def load_lerobot(
         return info.get("mode") if isinstance(info, dict) else None
 
     carried = {"robot_type": meta.robot_type,
-               "names": {"observation.state": meta.features[state_key].get("names"),
-                         "action": meta.features.get("action", {}).get("names")},
+               "names": {STATE: meta.features[state_key].get("names"),
+                         ACTION: meta.features.get(ACTION, {}).get("names")},
                "unit": (meta.features[state_key].get("info") or {}).get("unit"),
-               "modes": {"action": mode("action"),
-                         "observation.environment_state": mode("observation.environment_state")}}
+               "modes": {ACTION: mode(ACTION), ENVIRONMENT: mode(ENVIRONMENT)}}
     sets = []
     for group, members in groups.items():
         demos = []

@@ -1,97 +1,38 @@
-"""``observation.environment_state`` at run time: what the export wrote, computed from the robot's state each step.
-
-A LeRobot policy trained on an :func:`lfd.datasets.export_lerobot` dataset with ``environment_state=`` reads, at
-every step, ``(phase, distance to the goal)``. The export computes it from each episode's own arc length (or time)
-and last position; at run time the robot has no arc length, so :class:`RuntimeEnvironmentState` estimates it along
-the skill (the barycenter, :class:`lfd.online.phase.PhaseEstimator`) and takes the skill's last point as the goal.
-Both go through :func:`environment_state`, the one place the two values are computed; replaying an exported episode
-against itself gives the exported column bit for bit (tests/test_online_environment.py).
+"""A LeRobot policy closed loop: :class:`PhasePolicy` feeds it the environment state computed at run time.
 
 :class:`PhasePolicy` wraps a stock LeRobot policy (ACT, Diffusion) with its pre- and post-processors so that
-``select_action(state)`` feeds it that state, for a closed loop (benchmarks/bench_policy_rollout.py).
+``select_action(state)`` feeds it ``observation.state`` and the ``observation.environment_state`` that
+:class:`lfd.lerobot.RuntimeEnvironmentState` computes from the robot's position (benchmarks/bench_policy_rollout.py).
+
+Deprecated here, moved to :mod:`lfd.lerobot.environment` (this path re-exports them for one release, with a
+``DeprecationWarning``): ``RuntimeEnvironmentState``, ``environment_state``, and ``ENVIRONMENT_KINDS`` (now
+:data:`lfd.lerobot.ENVIRONMENT_STATES`).
 """
 
 from __future__ import annotations
 
+import importlib
+import warnings
+
 import numpy as np
 
-from lfd.demos import Demo, DemoError
-from lfd.online.phase import PhaseEstimator
+__all__ = ["PhasePolicy"]
 
-__all__ = ["ENVIRONMENT_KINDS", "PhasePolicy", "RuntimeEnvironmentState", "environment_state"]
-
-#: The phase variables (the export's ``environment_state=`` values).
-ENVIRONMENT_KINDS = ("arc_length", "time")
-
-
-def environment_state(progress, total: float, x, goal) -> np.ndarray:
-    """``(progress / total, |goal - x|)`` per row: the environment state of the export and of the run time.
-
-    Parameters
-    ----------
-    progress : array, shape (n,)
-        Arc length (or time) since the start, in the unit of ``total``.
-    total : float
-        The whole skill's arc length (or duration); 0 gives a phase of 0.
-    x : array, shape (n, n_dims)
-        Positions.
-    goal : array, shape (n_dims,)
-        The goal (the skill's last position).
-
-    Returns
-    -------
-    array, shape (n, 2), float64
-    """
-    progress = np.asarray(progress, dtype=np.float64)
-    phase = progress / total if total > 0 else np.zeros_like(progress)
-    return np.column_stack([phase, np.linalg.norm(goal - x, axis=1)])
+#: Names that moved: old name -> (module, name there).
+_MOVED = {
+    "RuntimeEnvironmentState": ("lfd.lerobot.environment", "RuntimeEnvironmentState"),
+    "environment_state": ("lfd.lerobot.environment", "environment_state"),
+    "ENVIRONMENT_KINDS": ("lfd.lerobot.features", "ENVIRONMENT_STATES"),
+}
 
 
-class RuntimeEnvironmentState:
-    """The environment state of a skill, one robot state at a time.
-
-    Parameters
-    ----------
-    skill : Demo
-        The skill the policy was trained to reproduce: its positions ``x`` (M, d), with ``s`` (M,) for
-        ``kind="arc_length"`` (default: the cumulative chord lengths) and ``t`` for ``kind="time"``; the goal is
-        its last position.
-    kind : {"arc_length", "time"}
-        The phase variable the dataset was exported with.
-    window, monotone
-        Of the phase estimator (:class:`~lfd.online.phase.PhaseEstimator`).
-    """
-
-    def __init__(self, skill: Demo, kind: str = "arc_length", window: float = 0.1, monotone: bool = False):
-        if kind not in ENVIRONMENT_KINDS:
-            raise ValueError(f"RuntimeEnvironmentState: kind must be one of {ENVIRONMENT_KINDS}, got {kind!r}")
-        self.kind, self.skill = kind, skill
-        self.goal = np.asarray(skill.x[-1], dtype=np.float64)
-        self.estimator = PhaseEstimator(skill.x, skill.s, window=window, monotone=monotone, label=skill.label)
-        self.total = self.estimator.length if kind == "arc_length" else float(skill.t[-1] - skill.t[0])
-
-    def reset(self) -> None:
-        """A new episode: the phase starts again."""
-        self.estimator.reset()
-
-    def __call__(self, x, elapsed: float | None = None) -> np.ndarray:
-        """The state for the robot at position ``x`` (n_dims,) after ``elapsed`` seconds of the episode (needed by
-        ``kind="time"``, clipped to the skill's duration).
-
-        Returns
-        -------
-        array, shape (2,), float32
-            ``(phase, distance to the goal)``, as the dataset stores it.
-        """
-        x = np.asarray(x, dtype=np.float64)
-        if self.kind == "arc_length":
-            progress = self.estimator.update(x) - self.estimator.s[0]
-        else:
-            if elapsed is None:
-                raise DemoError(f"skill '{self.skill.label}': a time phase needs the elapsed time of the episode")
-            self.estimator.update(x)  # checks the position like the arc-length case
-            progress = min(max(float(elapsed), 0.0), self.total)
-        return environment_state(np.array([progress]), self.total, x[None], self.goal)[0].astype(np.float32)
+def __getattr__(name: str):
+    if name not in _MOVED:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    module, new = _MOVED[name]
+    warnings.warn(f"{__name__}.{name} moved to {module.rpartition('.')[0]}.{new}; the old path goes in the next "
+                  "release", DeprecationWarning, stacklevel=2)
+    return getattr(importlib.import_module(module), new)
 
 
 class PhasePolicy:
@@ -101,7 +42,7 @@ class PhasePolicy:
     ----------
     policy : lerobot PreTrainedPolicy
         Trained on an export with ``observation.environment_state`` (ACT, Diffusion), in eval mode.
-    environment : RuntimeEnvironmentState
+    environment : lfd.lerobot.RuntimeEnvironmentState
         Computes that state from the robot's position.
     preprocess, postprocess : callable
         The policy's processors (``lerobot.policies.factory.make_pre_post_processors``).
@@ -109,7 +50,7 @@ class PhasePolicy:
         The dataset's rate (the time between two steps, for ``kind="time"``).
     """
 
-    def __init__(self, policy, environment: RuntimeEnvironmentState, preprocess, postprocess, fps: float):
+    def __init__(self, policy, environment, preprocess, postprocess, fps: float):
         self.policy, self.environment = policy, environment
         self.preprocess, self.postprocess, self.fps = preprocess, postprocess, float(fps)
         self.reset()

@@ -10,8 +10,8 @@ point). A pause keeps the phase; noise moves it by at most its own size (the pro
 segment); backtracking moves it back, unless ``monotone=True``, which keeps the largest phase so far.
 
 The phase ``(s - s_0) / (s_{M-1} - s_0)`` and the distance to the goal ``|x_{M-1} - p|`` are the two values that
-:func:`lfd.datasets.export_lerobot` writes as ``observation.environment_state`` (``"arc_length"``), computed by the
-same function (:func:`lfd.online.environment.environment_state`).
+:func:`lfd.lerobot.export_lerobot` writes as ``observation.environment_state`` (``"arc_length"``), computed by the
+same function (:func:`lfd.lerobot.environment.environment_state`).
 """
 
 from __future__ import annotations

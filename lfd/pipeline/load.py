@@ -121,7 +121,7 @@ class LoadSynthetic:
 
 
 class LoadLerobot:
-    """The episodes of a LeRobot dataset (:func:`lfd.datasets.load_lerobot`), grouped as the loader groups them.
+    """The episodes of a LeRobot dataset (:func:`lfd.lerobot.load_lerobot`), grouped as the loader groups them.
 
     Parameters
     ----------
@@ -130,7 +130,7 @@ class LoadLerobot:
     root : str, optional
         Local copy of the dataset.
     **options
-        Passed to :func:`~lfd.datasets.load_lerobot` (which features hold the positions, ...).
+        Passed to :func:`~lfd.lerobot.load_lerobot` (which features hold the positions, ...).
     """
 
     name = "lerobot"
@@ -143,7 +143,7 @@ class LoadLerobot:
             raise FileNotFoundError(f"LeRobot dataset '{repo_id}': root folder {self.root} does not exist")
 
     def __call__(self) -> list[DemoSet]:
-        from lfd.datasets import load_lerobot
+        from lfd.lerobot import load_lerobot
 
         loaded = load_lerobot(self.repo_id, root=self.root, **self.options)
         return [loaded] if isinstance(loaded, DemoSet) else list(loaded)

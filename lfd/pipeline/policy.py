@@ -91,10 +91,10 @@ class PolicyRollout:
     def __init__(self, phase: str = "arc_length", fps: int = 30, steps: int = 300, batch_size: int = 16, seed: int = 0,
                  tolerance: float = 0.01, rollout_factor: float = 1.25, threads: int = 1,
                  act: dict | None = None) -> None:
-        from lfd.online.environment import ENVIRONMENT_KINDS
+        from lfd.lerobot import ENVIRONMENT_STATES
 
-        if phase not in ENVIRONMENT_KINDS:
-            raise ValueError(f"metrics.policy.phase must be one of {ENVIRONMENT_KINDS}, got {phase!r}")
+        if phase not in ENVIRONMENT_STATES:
+            raise ValueError(f"metrics.policy.phase must be one of {ENVIRONMENT_STATES}, got {phase!r}")
         self.phase, self.fps, self.steps, self.batch_size = phase, int(fps), int(steps), int(batch_size)
         self.seed, self.rollout_factor = int(seed), float(rollout_factor)
         self.tolerance = positive("tolerance", tolerance)
@@ -105,9 +105,9 @@ class PolicyRollout:
         import torch
         from lerobot.policies.factory import get_policy_class, make_pre_post_processors
 
-        from lfd.datasets import export_lerobot
+        from lfd.lerobot import RuntimeEnvironmentState, export_lerobot
         from lfd.metrics import hausdorff
-        from lfd.online.environment import PhasePolicy, RuntimeEnvironmentState
+        from lfd.online.environment import PhasePolicy
         from lfd.retime import retime_set
 
         if alignment is None or any(demo.s is None for demo in demos):
