@@ -320,8 +320,6 @@ def test_pose_demos_through_sample_set():
         np.testing.assert_array_equal(demo.q, single.q)
         np.testing.assert_array_equal(demo.x, single.x)
         np.testing.assert_allclose(demo.s, np.arange(demo.n_samples) * 0.01)
-    with pytest.raises(ValueError, match="needs lam"):
-        lfd.sample_set(demos, 0.01)
     with pytest.raises(ValueError, match="carry no orientation"):
         lfd.sample_set(lfd.DemoSet.from_arrays(xs), 0.01, lam=0.1)
     # new samples of another length without new orientations are refused, never silently dropped

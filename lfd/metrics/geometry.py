@@ -1,5 +1,5 @@
-"""Geometric distances between two sampled curves: Hausdorff distance and DTW score (SPEC §5), and the rotation
-angle between unit quaternions that the pose forms of both (and pose spatial sampling) use.
+"""Geometric distances between two sampled curves: Hausdorff distance and DTW score (SPEC §5); the pose form of the
+DTW score adds the rotation angle of pose spatial sampling (``lfd.sampling._kernel._angle``).
 
 References
 ----------
@@ -8,10 +8,10 @@ Müller, M. (2007). Dynamic Time Warping. In *Information Retrieval for Music an
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
+
+from lfd.sampling._kernel import _angle
 
 __all__ = ["dtw_score", "hausdorff"]
 
@@ -101,23 +101,3 @@ def _dtw_score(a, b, q_a, q_b, lam):  # pragma: no cover - compiled
             current[j + 1] = cost + min(previous[j + 1], current[j], previous[j])
         previous, current = current, previous
     return previous[n_b]
-
-
-@numba.njit(cache=True, nogil=True)
-def _chord_sq(a, i, b, k):  # pragma: no cover - compiled
-    """``|a - s b|^2``, ``s = sign <a, b>``, between unit quaternions ``a[i]`` and ``b[k]`` (rows of (n, 4) arrays,
-    indexed in place: a row view would cost a reference count per sample): the squared chord on one hemisphere."""
-    a0, a1, a2, a3 = a[i, 0], a[i, 1], a[i, 2], a[i, 3]
-    b0, b1, b2, b3 = b[k, 0], b[k, 1], b[k, 2], b[k, 3]
-    if a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3 < 0.0:
-        b0, b1, b2, b3 = -b0, -b1, -b2, -b3
-    return (a0 - b0) ** 2 + (a1 - b1) ** 2 + (a2 - b2) ** 2 + (a3 - b3) ** 2
-
-
-@numba.njit(cache=True, nogil=True)
-def _angle(a, i, b, k):  # pragma: no cover - compiled
-    """Rotation angle between unit quaternions ``a[i]`` and ``b[k]``: ``4 asin(|a - s b| / 2)`` (:func:`_chord_sq`)."""
-    half_chord = 0.5 * math.sqrt(_chord_sq(a, i, b, k))
-    if half_chord > 1.0:  # rounding; NaN stays NaN
-        half_chord = 1.0
-    return 4.0 * math.asin(half_chord)

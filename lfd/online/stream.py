@@ -28,20 +28,21 @@ import numpy as np
 from numba import types
 
 from lfd.demos import UNIT_TOLERANCE, DemoError, _normalized
-from lfd.sampling.pose import (
+from lfd.sampling._kernel import (
     _NORM_SQ_HIGH,
     _NORM_SQ_LOW,
-    PoseSamples,
+    _angle,
     _check_lam,
+    _check_step,
     _emit,
+    _insertion_fraction,
     _point,
     _pose_distance_sq,
+    _pose_insertion_fraction,
     _surely_deleted,
-    pose_distance,
 )
-from lfd.sampling.pose import _insertion_fraction as _pose_insertion_fraction
-from lfd.sampling.spatial import SpatialSamples, _check_step, _insertion_fraction
-from lfd.metrics.geometry import _angle
+from lfd.sampling.pose import PoseSamples, pose_distance
+from lfd.sampling.spatial import SpatialSamples
 
 __all__ = ["PoseStream", "SpatialStream"]
 

@@ -1,5 +1,6 @@
 """Re-parametrization of demonstrations: spatial sampling (arc length), optimal step, uniform resampling."""
 
+from lfd.sampling._kernel import default_tolerance
 from lfd.sampling.delta import OptimalDelta, optimal_delta, sampling_error
 from lfd.sampling.pose import (
     PoseSamples,
@@ -10,14 +11,8 @@ from lfd.sampling.pose import (
     rotation_angle,
 )
 from lfd.sampling.resample import arc_length, resample_arc_length, resample_time
-from lfd.sampling.spatial import (
-    SpatialSamples,
-    default_tolerance,
-    sample_demo,
-    sample_set,
-    spatial_sampling,
-    spatial_sampling_batch,
-)
+from lfd.sampling.sets import sample_demo, sample_set
+from lfd.sampling.spatial import SpatialSamples, spatial_sampling, spatial_sampling_batch
 
 __all__ = [
     "OptimalDelta",

@@ -38,7 +38,9 @@ quaternions are sign-continuous: the first has its first non-zero component of `
 one lies on the hemisphere of the one before.
 
 The kernel checks every sample (finite values, non-decreasing times, unit quaternions) in its one pass and is compiled
-with numba; :func:`pose_spatial_sampling_batch` runs many ragged recordings in one parallel call.
+with numba; :func:`pose_spatial_sampling_batch` runs many ragged recordings in one parallel call. Its steps (the
+distance ``d``, the deletion test, ``P(u)``, the insertion's root search, the output's sign) are in
+:mod:`lfd.sampling._kernel`, where :class:`lfd.online.PoseStream` reads them too.
 """
 
 from __future__ import annotations
@@ -50,17 +52,24 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from lfd.demos import UNIT_TOLERANCE, DemoError, check_orientations, check_samples
-from lfd.metrics.geometry import _angle, _chord_sq
-from lfd.sampling.spatial import (
+from lfd.demos import DemoError, check_orientations, check_samples
+from lfd.sampling._kernel import (
     _FIRST_CAPACITY,
     _INVALID,
+    _NORM_SQ_HIGH,
+    _NORM_SQ_LOW,
     _OVERFLOW,
     _address,
+    _angle,
     _as_pointer,
+    _check_lam,
     _check_step,
-    _distance_sq,
+    _emit,
     _not_finite,
+    _point,
+    _pose_distance_sq,
+    _pose_insertion_fraction,
+    _surely_deleted,
 )
 
 __all__ = [
@@ -71,12 +80,6 @@ __all__ = [
     "pose_spatial_sampling_batch",
     "rotation_angle",
 ]
-
-# the kernel's unit test on the squared norm, a hair looser than check_orientations' test on the norm, so that every
-# quaternion the kernel refuses is refused with a message there too
-_NORM_SQ_LOW = (1.0 - UNIT_TOLERANCE) ** 2 - 1e-12
-_NORM_SQ_HIGH = (1.0 + UNIT_TOLERANCE) ** 2 + 1e-12
-
 
 @dataclass(frozen=True, eq=False)
 class PoseSamples:
@@ -159,105 +162,10 @@ def pose_arc_length(x: np.ndarray | None, q: np.ndarray, lam: float) -> np.ndarr
 
 
 @numba.njit(cache=True, nogil=True)
-def _pose_distance_sq(cx, cq, x, q, i, lam):  # pragma: no cover - compiled
-    """``d^2`` between the current pose ``cx`` (n_dims,), ``cq`` (1, 4) and row ``i`` of ``x`` (n, n_dims), ``q`` (n, 4)."""
-    turn = lam * _angle(cq, 0, q, i)
-    return _distance_sq(x, i, cx) + turn * turn
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _surely_deleted(cx, cq, x, q, i, weight_sq, bound_sq):  # pragma: no cover - compiled
-    """Whether row ``i`` is closer to the current pose than ``delta - tolerance``, proven without the arcsine.
-
-    With ``h`` the half chord of the quaternions, ``theta = 4 asin(h) <= 4 r h`` for ``h <= h_max``, where
-    ``r = asin(h_max) / h_max`` (``asin(h) / h`` grows). The kernel puts ``h_max`` at the largest angle a deleted
-    sample can have, ``asin(h_max) = (delta - tolerance) / (4 lam)`` (at most pi / 2, where asin ends); past it
-    ``4 lam r h`` alone exceeds ``delta - tolerance``, so the test needs no cap on ``h``. ``r`` is 1 to a few parts
-    in 1e6 at fine steps: only the samples that close to ``delta - tolerance``, one or two an output, go on to the
-    exact test. ``weight_sq = (4 lam r)^2``; ``bound_sq`` is ``(delta - tolerance)^2`` less 1e-12 of it, far above the
-    rounding of the exact test, so that what this proves the exact test finds too (the same outputs, bit for bit)."""
-    return _distance_sq(x, i, cx) + weight_sq * (0.25 * _chord_sq(cq, 0, q, i)) < bound_sq
-
-
-@numba.njit(cache=True, nogil=True)
 def _sample_ok(t, x, q, i):  # pragma: no cover - compiled
     """``t[i]`` and ``x[i]`` finite and ``q[i]`` unit (NaN and inf fail that too); the kernel compares the times."""
     norm_sq = q[i, 0] * q[i, 0] + q[i, 1] * q[i, 1] + q[i, 2] * q[i, 2] + q[i, 3] * q[i, 3]
     return _NORM_SQ_LOW <= norm_sq <= _NORM_SQ_HIGH and not _not_finite(t, x, i)
-
-
-@numba.njit(cache=True, nogil=True)
-def _point(x, q, j, end_q, omega, u, px, pq):  # pragma: no cover - compiled
-    """``P(u)`` on segment ``j`` into ``px`` (1, n_dims) and ``pq`` (1, 4): positions lerp, the slerp from ``q[j]``
-    to ``end_q[0, :4]``, which is ``q[j + 1]`` on the hemisphere of ``q[j]`` (the shorter arc), ``omega`` their
-    angle, ``end_q[0, 4] = 1 / sin(omega)``."""
-    for m in range(x.shape[1]):
-        px[0, m] = x[j, m] + u * (x[j + 1, m] - x[j, m])
-    if omega > 0.0:
-        scale = end_q[0, 4]  # 1 / sin(omega), kept beside the quaternion: one sine less per point
-        start_weight, end_weight = math.sin((1.0 - u) * omega) * scale, math.sin(u * omega) * scale
-    else:
-        start_weight, end_weight = 1.0, 0.0
-    for m in range(4):
-        pq[0, m] = start_weight * q[j, m] + end_weight * end_q[0, m]
-
-
-@numba.njit(cache=True, nogil=True)
-def _insertion_fraction(x, q, j, end_q, omega, cx, cq, lam, delta, low, gap_at_end, px, pq):  # pragma: no cover
-    """The ``u`` in ``[low, 1]`` with ``d(c, P(u)) = delta``: Illinois false position on a bracket of sign change.
-
-    ``d(c, P(low)) < delta`` (``c`` itself, or a deleted sample) and ``gap_at_end = d(c, P(1)) - delta > 0``.
-    """
-    # as close as the rounding of d allows: a few ulps of the coordinates and of the angle's length, or of delta
-    scale = lam * math.pi
-    for m in range(cx.shape[0]):
-        scale = max(scale, abs(cx[m]))
-    enough = max(1e-13 * delta, 1e-15 * scale)
-    _point(x, q, j, end_q, omega, low, px, pq)
-    a, gap_a = low, math.sqrt(_pose_distance_sq(cx, cq, px, pq, 0, lam)) - delta
-    b, gap_b = 1.0, gap_at_end
-    if gap_a >= 0.0:  # pragma: no cover - the caller's cases exclude it; rounding could not reach it by more
-        return low
-    u = b
-    side = 0
-    for _ in range(200):
-        u = (a * gap_b - b * gap_a) / (gap_b - gap_a)
-        if not a < u < b:
-            u = 0.5 * (a + b)
-            if not a < u < b:  # the bracket is as narrow as floating point allows
-                break
-        _point(x, q, j, end_q, omega, u, px, pq)
-        gap = math.sqrt(_pose_distance_sq(cx, cq, px, pq, 0, lam)) - delta
-        if abs(gap) <= enough:
-            break
-        if gap < 0.0:
-            a, gap_a = u, gap
-            if side < 0:
-                gap_b *= 0.5
-            side = -1
-        else:
-            b, gap_b = u, gap
-            if side > 0:
-                gap_a *= 0.5
-            side = 1
-    return u
-
-
-@numba.njit(cache=True, nogil=True)
-def _emit(out_t, out_x, out_q, k, time, xs, qs, i, cx, cq):  # pragma: no cover - compiled
-    """Write row ``i`` of ``xs`` / ``qs`` as output ``k`` (its quaternion on ``cq``'s hemisphere, normalized) at
-    ``time`` and make it the current pose ``(cx, cq)``."""
-    dot = qs[i, 0] * cq[0, 0] + qs[i, 1] * cq[0, 1] + qs[i, 2] * cq[0, 2] + qs[i, 3] * cq[0, 3]
-    scale = (1.0 if dot >= 0.0 else -1.0) / math.sqrt(
-        qs[i, 0] * qs[i, 0] + qs[i, 1] * qs[i, 1] + qs[i, 2] * qs[i, 2] + qs[i, 3] * qs[i, 3]
-    )
-    out_t[k] = time
-    for m in range(xs.shape[1]):
-        out_x[k, m] = xs[i, m]
-        cx[m] = xs[i, m]
-    for m in range(4):
-        out_q[k, m] = scale * qs[i, m]
-        cq[0, m] = scale * qs[i, m]
 
 
 @numba.njit(cache=True, nogil=True)
@@ -305,7 +213,7 @@ def _pose_kernel(t, x, q, delta, tolerance, lam, out_t, out_x, out_q):  # pragma
             # INSERTION: the point of the segment at distance delta; j stays
             if k == out_t.shape[0]:
                 return _OVERFLOW
-            u = _insertion_fraction(x, q, j, end_q, omega, cx, cq, lam, delta, low, math.sqrt(dist_sq) - delta, px, pq)
+            u = _pose_insertion_fraction(x, q, j, end_q, omega, cx, cq, lam, delta, low, math.sqrt(dist_sq) - delta, px, pq)
             _point(x, q, j, end_q, omega, u, px, pq)
             _emit(out_t, out_x, out_q, k, t[j] + u * (t[j + 1] - t[j]), px, pq, 0, cx, cq)
             k += 1
@@ -333,20 +241,6 @@ def _pose_batch_kernel(  # pragma: no cover - compiled
         q = numba.carray(_as_pointer(q_addresses[i]), (lengths[i], 4))
         window = slice(out_offsets[i], out_offsets[i + 1])
         counts[i] = _pose_kernel(t, x, q, delta, tolerance, lam, out_t[window], out_x[window], out_q[window])
-
-
-def _check_lam(lam, has_positions: bool, where: str) -> float:
-    if not has_positions:
-        return 1.0  # orientation-only: d is the angle itself
-    if lam is None:
-        raise ValueError(f"{where}: pose spatial sampling needs lam (m/rad), the length of one radian of rotation")
-    try:
-        lam = float(lam)
-    except (TypeError, ValueError):
-        raise ValueError(f"{where}: lam must be a non-negative number (m/rad), got {lam!r}") from None
-    if not math.isfinite(lam) or lam < 0.0:
-        raise ValueError(f"{where}: lam must be non-negative and finite (m/rad), got {lam!r}")
-    return lam
 
 
 def _check_recording(t, x, q, label, normalize, scan):

@@ -19,7 +19,9 @@ points, doubled and resumed when full), and returns views of them. The single ca
 0.6 us, 3 % of a recording); threads are the batch's. Three dimensions, the robot's case, run a form that keeps the last
 output in registers; other dimensions a form that keeps it in an array (the same arithmetic in the same order, so the
 same bits). :func:`spatial_sampling_batch` runs many ragged demonstrations in one parallel call. Pose paths
-(orientation, or position and orientation) are sampled by :mod:`lfd.sampling.pose` with the same checks.
+(orientation, or position and orientation) are sampled by :mod:`lfd.sampling.pose` with the same checks; the steps
+both kernels run (the step check, the sample tests, the insertion's intersection) are in :mod:`lfd.sampling._kernel`,
+and a :class:`lfd.DemoSet` is sampled by :func:`lfd.sampling.sets.sample_set`.
 
 The authors' Python script tests "is ``|a|`` zero" with an absolute tolerance of 1e-3 in data units, which
 breaks insertion for metre data at ``delta <= 1e-3``; here no such test exists: the intersection formula holds for
@@ -40,15 +42,22 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 from numba import types
-from numba.extending import intrinsic
 
-from lfd.demos import Demo, DemoError, DemoSet, check_samples
+from lfd.demos import DemoError, check_samples
+from lfd.sampling._kernel import (
+    _FIRST_CAPACITY,
+    _INVALID,
+    _OVERFLOW,
+    _address,
+    _as_pointer,
+    _check_step,
+    _distance_sq,
+    _insertion_fraction,
+    _not_finite,
+)
 
 __all__ = [
     "SpatialSamples",
-    "default_tolerance",
-    "sample_demo",
-    "sample_set",
     "spatial_sampling",
     "spatial_sampling_batch",
 ]
@@ -79,43 +88,7 @@ class SpatialSamples:
         return self.x.shape[0]
 
 
-def default_tolerance(delta: float) -> float:
-    """The tolerance used when none is given: ``delta * 1e-3``."""
-    return delta * 1e-3
-
-
-_INVALID = -2  # a kernel's count for a recording that fails validation (the message comes from check_samples)
-_OVERFLOW = -1  # a kernel's count when its output arrays are full
-_FIRST_CAPACITY = 1024  # outputs the single-recording form has room for before its first doubling
 _FLOAT64 = np.dtype(np.float64)
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _not_finite(t, x, i):  # pragma: no cover - compiled
-    """Whether ``t[i]`` or a value of ``x[i]`` is NaN or infinite (``v * 0`` is NaN exactly then).
-
-    :func:`_start` asks it of the first and the last sample, the n-D form of each sample where it leaves its fast path
-    (DELETION; the 3-D form makes the same test on the step it holds in registers). In the fast path a finite
-    distance from the last output proves the position finite, and the times between a finite first and last time
-    that never decrease (the kernels compare every ``t[j + 1] >= t[j]`` themselves, inline) are finite.
-    """
-    poison = t[i] * 0.0
-    for m in range(x.shape[1]):
-        poison += x[i, m] * 0.0
-    return poison != 0.0
-
-
-@numba.njit(cache=True, nogil=True)
-def _distance_sq(x, i, current):  # pragma: no cover - compiled
-    """``|x[i] - current|^2``, unrolled for the common three dimensions (NaN or inf when ``x[i]`` is not finite)."""
-    if current.shape[0] == 3:
-        a, b, c = x[i, 0] - current[0], x[i, 1] - current[1], x[i, 2] - current[2]
-        return a * a + b * b + c * c
-    total = 0.0
-    for m in range(current.shape[0]):
-        diff = x[i, m] - current[m]
-        total += diff * diff
-    return total
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -129,17 +102,6 @@ def _start(t, x, out_t, out_s, out_x):  # pragma: no cover - compiled
     out_t[0] = t[0]
     out_s[0] = 0.0
     return True
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
-def _insertion_fraction(a_dot_seg, a_sq, seg_sq, inv_seg_sq, delta_sq):  # pragma: no cover - compiled
-    """The fraction ``u`` in [0, 1] of the segment ``x[j] + u seg`` at distance delta ahead of ``c``:
-    the larger root of ``seg_sq u^2 - 2 (a . seg) u + |a|^2 - delta^2 = 0`` with ``a = c - x[j]`` (the closest point
-    when the sphere misses the line). ``inv_seg_sq = 1 / seg_sq``, computed with the segment: the division then
-    leaves the chain from one output to the next (3-4 % on AutoLab at 1 mm)."""
-    disc = a_dot_seg * a_dot_seg - seg_sq * (a_sq - delta_sq)
-    u = (a_dot_seg + math.sqrt(disc)) * inv_seg_sq if disc > 0.0 else a_dot_seg * inv_seg_sq
-    return min(max(u, 0.0), 1.0)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -298,23 +260,6 @@ def _polyline_length(x):  # pragma: no cover - compiled
     return total
 
 
-@intrinsic
-def _as_pointer(typingctx, address):  # pragma: no cover - compiled
-    """A float64 pointer from a memory address, so the batch kernel reads each caller's array where it lies."""
-    signature = types.CPointer(types.float64)(types.intp)
-
-    def codegen(context, builder, signature, arguments):
-        return builder.inttoptr(arguments[0], context.get_value_type(types.CPointer(types.float64)))
-
-    return signature, codegen
-
-
-@numba.njit(cache=True)
-def _address(array):  # pragma: no cover - compiled
-    """Where ``array``'s data lies (``array.ctypes.data``, which costs 3 us from Python, 0.5 us here)."""
-    return array.ctypes.data
-
-
 @numba.njit(cache=True, parallel=True)
 def _batch_kernel(  # pragma: no cover - compiled
     t_addresses, x_addresses, lengths, n_dims, out_offsets, delta, tolerance, counts
@@ -347,19 +292,6 @@ def _batch_kernel(  # pragma: no cover - compiled
             for m in range(n_dims):
                 packed_x[start + k, m] = out_x[first + k, m]
     return packed_ts, packed_x, starts
-
-
-def _check_step(delta: float, tolerance: float | None) -> tuple[float, float]:
-    try:
-        delta = float(delta)
-    except (TypeError, ValueError):
-        raise ValueError(f"delta must be a positive number, got {delta!r}") from None
-    tolerance = default_tolerance(delta) if tolerance is None else float(tolerance)
-    if 0.0 <= tolerance < delta < math.inf:  # the common case in one test (NaN fails every comparison)
-        return delta, tolerance
-    if not math.isfinite(delta) or delta <= 0.0:
-        raise ValueError(f"delta must be positive and finite, got {delta!r}")
-    raise ValueError(f"tolerance must be in [0, delta) = [0, {delta:g}), got {tolerance!r}")
 
 
 def _outputs(out_ts, out_x, count):
@@ -518,44 +450,3 @@ def spatial_sampling_batch(
             t_and_s = packed_ts[2 * start : 2 * (start + count)]
             results.append(SpatialSamples(t_and_s[:count], packed_x[start : start + count], t_and_s[count:], delta))
     return results
-
-
-def sample_demo(
-    demo: Demo, delta: float, tolerance: float | None = None, include_end: bool = False, lam: float | None = None
-) -> Demo:
-    """Spatial sampling of one :class:`Demo`; the result carries ``.s`` and the SS times as ``.t``.
-
-    A demo with orientations ``q`` is sampled under the pose distance with length scale ``lam`` (m/rad, required
-    then; see :func:`lfd.pose_spatial_sampling`) and keeps its orientations at the outputs.
-    """
-    return sample_set(DemoSet((demo,), name=demo.label), delta, tolerance, include_end, lam)[0]
-
-
-def sample_set(
-    demos: DemoSet, delta: float, tolerance: float | None = None, include_end: bool = False, lam: float | None = None
-) -> DemoSet:
-    """Spatial sampling of every demonstration of a set, in one parallel call; errors name the demo.
-
-    Demos with orientations ``q`` are sampled under the pose distance ``sqrt(|dp|^2 + (lam * theta)^2)``, ``lam``
-    (m/rad) required (0 samples by position alone and carries the orientation along); ``meta["lam"]`` records it.
-    """
-    labels = [demo.label for demo in demos]
-    meta = {**demos.meta, "delta": delta}
-    if demos.has_orientation:
-        from lfd.sampling.pose import pose_spatial_sampling_batch  # pose builds on this module
-
-        outs = pose_spatial_sampling_batch(
-            [demo.t for demo in demos], [demo.x for demo in demos], [demo.q for demo in demos], delta, lam,
-            tolerance, include_end, labels=labels,
-        )
-        meta["lam"] = outs[0].lam
-        sampled = [demo.with_data(t=out.t, x=out.x, s=out.s, q=out.q) for demo, out in zip(demos, outs, strict=True)]
-        return demos.replace_demos(sampled, meta=meta)
-    if lam is not None:
-        raise ValueError(f"set '{demos.name}': lam = {lam!r} is given but the demos carry no orientation q")
-    outs = spatial_sampling_batch(
-        [demo.t for demo in demos], [demo.x for demo in demos], delta, tolerance, include_end, labels=labels
-    )
-    return demos.replace_demos(
-        [demo.with_data(t=out.t, x=out.x, s=out.s) for demo, out in zip(demos, outs, strict=True)], meta=meta
-    )
