@@ -160,7 +160,9 @@ class CPA1D(torch.nn.Module):
         offset = torch.gather(affine[..., 1], 1, cells)
         return slope * points + offset
 
-    def integrate(self, theta: torch.Tensor, points: torch.Tensor, time: float = 1.0) -> torch.Tensor:
+    def integrate(
+        self, theta: torch.Tensor, points: torch.Tensor, time: float = 1.0, compiled: bool | None = None
+    ) -> torch.Tensor:
         """Closed-form flow ``psi_theta(x, time)`` of each warp's points, all cells at once.
 
         Parameters
@@ -170,6 +172,9 @@ class CPA1D(torch.nn.Module):
             Start points; a 1-D tensor is shared by every warp.
         time : float
             Integration time (1 for the CPAB transformation).
+        compiled : bool, optional
+            Run the flow's compiled CPU kernels (:mod:`lfd.align.dtan._flow_kernel`, the same operations in one loop
+            over the points) instead of the tensor code; None: compiled on the CPU, tensors elsewhere (CUDA).
 
         Returns
         -------
@@ -188,7 +193,9 @@ class CPA1D(torch.nn.Module):
         """
         if points.ndim == 1:
             points = points.expand(theta.shape[0], -1)
-        return _Flow.apply(self.affine(theta), points, self.n_cells, float(time))
+        if compiled is None:
+            compiled = points.device.type == "cpu"
+        return _Flow.apply(self.affine(theta), points, self.n_cells, float(time), bool(compiled))
 
     def grid(self, n_points: int) -> torch.Tensor:
         """The uniform grid ``linspace(0, 1, n_points)`` on the basis' device and dtype, shape (n_points,)."""
@@ -209,10 +216,22 @@ class _Flow(torch.autograd.Function):
     """
 
     @staticmethod
-    def forward(ctx, affine: torch.Tensor, points: torch.Tensor, n_cells: int, time: float) -> torch.Tensor:
+    def forward(
+        ctx, affine: torch.Tensor, points: torch.Tensor, n_cells: int, time: float, compiled: bool = False
+    ) -> torch.Tensor:
         dtype = points.dtype
         affine = affine.detach().double()
         x = points.detach().double()
+        ctx.compiled = compiled
+        if compiled:
+            from lfd.align.dtan._flow_kernel import flow_forward
+
+            knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype)
+            ctx.n_cells, ctx.time = n_cells, time
+            arrays = [affine.contiguous().numpy(), x.contiguous().numpy(), knots.numpy()]
+            end, *kept = flow_forward(*arrays, time)
+            ctx.kept = (*arrays, *kept, end)
+            return torch.from_numpy(end).to(dtype)
         n_warps = affine.shape[0]
         slopes, offsets = affine[..., 0], affine[..., 1]
         knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype, device=x.device)
@@ -276,6 +295,8 @@ class _Flow(torch.autograd.Function):
     @staticmethod
     @once_differentiable
     def backward(ctx, grad: torch.Tensor):
+        if ctx.compiled:
+            return _Flow._compiled_backward(ctx, grad)
         (affine, x, first, final, forward, free, inside, edge, v, v_edge, start, rest, end, crossable_right,
          crossable_left) = ctx.saved_tensors
         n_cells, time = ctx.n_cells, ctx.time
@@ -316,7 +337,32 @@ class _Flow(torch.autograd.Function):
         if ctx.needs_input_grad[1]:
             unmoved = g * torch.exp(time * a)
             grad_points = torch.where(final == first, unmoved, weight / safe_v).to(grad.dtype)
-        return grad_affine.to(grad.dtype), grad_points, None, None
+        return grad_affine.to(grad.dtype), grad_points, None, None, None
+
+    @staticmethod
+    def _compiled_backward(ctx, grad: torch.Tensor):
+        """The backward pass by :mod:`lfd.align.dtan._flow_kernel`; the weights of the cells crossed are summed by
+        the tensor code's ``einsum``, on the same tensors."""
+        from lfd.align.dtan._flow_kernel import flow_backward_cells, flow_backward_points
+
+        (affine, x, knots, first, final, forward, free, inside, edge, v, v_edge, start, rest, crossable_right,
+         crossable_left, end) = ctx.kept
+        n_cells = ctx.n_cells
+        grad_affine, weight_right, weight_left, grad_points = flow_backward_points(
+            grad.detach().double().contiguous().numpy(), affine, x, first, final, forward, free, inside, edge, v,
+            v_edge, start, rest, end, ctx.time,
+        )
+        first, final = torch.from_numpy(first), torch.from_numpy(final)
+        cell_index = torch.arange(n_cells)
+        between = (
+            (cell_index > torch.minimum(first, final)[..., None]) & (cell_index < torch.maximum(first, final)[..., None])
+        ).double()
+        w_right = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_right), between)
+        w_left = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_left), between)
+        flow_backward_cells(grad_affine, w_right.numpy(), w_left.numpy(), affine, knots, crossable_right,
+                            crossable_left, 1.0 / n_cells)
+        points = torch.from_numpy(grad_points).to(grad.dtype) if ctx.needs_input_grad[1] else None
+        return torch.from_numpy(grad_affine).to(grad.dtype), points, None, None, None
 
 
 def _travel_derivatives(
