@@ -196,13 +196,35 @@ def _warn_once(folder: str, error: OSError) -> None:
 
 
 @contextlib.contextmanager
-def _locked(folder: str):
-    """Hold the exclusive lock of a cache sub-folder (created if missing)."""
+def write_lock(folder: str):
+    """Hold the exclusive lock of a cache sub-folder (created if missing): every write of an entry holds it."""
     os.makedirs(folder, exist_ok=True)
     with open(os.path.join(folder, LOCK_NAME), "a+b") as handle:
         if fcntl is not None:
             fcntl.flock(handle, fcntl.LOCK_EX)
         yield
+
+
+@functools.cache
+def ordered_index_file():
+    """numba's ``IndexDataCacheFile`` (index and data files of one function) that writes a new entry's code before
+    the index entry that names it; built on first use (numba's caching module loads with it)."""
+    from numba.core import caching
+
+    class IndexFile(caching.IndexDataCacheFile):
+        """numba's index and data files; a new entry's code is written before the index that names it."""
+
+        def save(self, key, data):
+            overloads = self._load_index()
+            name = overloads.get(key)
+            if name is None:
+                taken = set(overloads.values())
+                name = next(self._data_name(i) for i in itertools.count(1) if self._data_name(i) not in taken)
+            self._save_data(name, data)
+            if overloads.get(key) != name:
+                self._save_index({**overloads, key: name})
+
+    return IndexFile
 
 
 def install_numba_cache() -> None:
@@ -235,19 +257,6 @@ def install_numba_cache() -> None:
     class Impl(caching.CompileResultCacheImpl):
         _locator_classes = [Locator]
 
-    class IndexFile(caching.IndexDataCacheFile):
-        """numba's index and data files; a new entry's code is written before the index that names it."""
-
-        def save(self, key, data):
-            overloads = self._load_index()
-            name = overloads.get(key)
-            if name is None:
-                taken = set(overloads.values())
-                name = next(self._data_name(i) for i in itertools.count(1) if self._data_name(i) not in taken)
-            self._save_data(name, data)
-            if overloads.get(key) != name:
-                self._save_index({**overloads, key: name})
-
     class FunctionCache(caching.FunctionCache):
         """numba's cache; for lfd's functions its folder, stamp, lock and tolerance of an unwritable folder."""
 
@@ -259,7 +268,7 @@ def install_numba_cache() -> None:
                 self._impl_class = Impl
             super().__init__(py_func)
             if self._lfd:
-                self._cache_file = IndexFile(self._cache_path, self._impl.filename_base, sources_stamp())
+                self._cache_file = ordered_index_file()(self._cache_path, self._impl.filename_base, sources_stamp())
 
         def load_overload(self, sig, target_context):
             if not self._lfd:
@@ -273,7 +282,7 @@ def install_numba_cache() -> None:
             if not self._lfd:
                 return super().save_overload(sig, data)
             try:
-                with _locked(self._cache_path):
+                with write_lock(self._cache_path):
                     super().save_overload(sig, data)
             except OSError as error:  # read-only, full, or not a folder: this kernel stays in memory
                 self.disable()
@@ -285,5 +294,6 @@ def install_numba_cache() -> None:
 
 __all__ = [
     "FOLDER_NAME", "KERNEL_LINE", "LOCK_NAME", "PACKAGE", "STALE_AFTER", "STAMP_DIGITS", "CacheWarning", "cache_folder",
-    "cache_root", "install_numba_cache", "kernel_sources", "mark_used", "prune_stale", "sources_stamp",
+    "cache_root", "install_numba_cache", "kernel_sources", "mark_used", "ordered_index_file", "prune_stale",
+    "sources_stamp", "write_lock",
 ]
