@@ -113,7 +113,7 @@ def aligners() -> None:
     demos, the recordings and their spatial samples, the true path where known): on LASA Angle (2-D), AutoLab 17
     (3-D), synthetic data with its true path, and poses."""
     import lfd
-    from lfd.align import DBA, DTWGI, GMR, Euclidean, SoftDTW
+    from lfd.align import DBA, DTAN, DTWGI, GMR, Euclidean, SoftDTW
     from lfd.datasets import make_comanipulation
     from lfd.pipeline import AlignmentMetrics, OrientationMetrics
 
@@ -122,7 +122,7 @@ def aligners() -> None:
         sampled = lfd.sample_set(demos, delta)
         measure = AlignmentMetrics(references=("recordings", "ss"), ss_delta=delta)
         for aligner in (Euclidean(), DBA(max_iter=2), SoftDTW(max_iter=2), DTWGI(max_iter=2, max_rounds=2),
-                        GMR(phase="dtw", n_components=3), GMR(n_components=3)):
+                        GMR(phase="dtw", n_components=3), GMR(n_components=3), DTAN(epochs=1)):
             measure(aligner.fit(sampled), sampled)
     poses = lfd.sample_set(_pose(), 0.01, lam=0.1)
     OrientationMetrics(lam=0.1)(GMR(n_components=3).fit(poses), poses)
