@@ -16,7 +16,16 @@ from dataclasses import InitVar, dataclass, field, replace
 import numba
 import numpy as np
 
-__all__ = ["UNIT_TOLERANCE", "Demo", "DemoError", "DemoSet", "check_orientations", "check_samples", "first_problems"]
+__all__ = [
+    "UNIT_TOLERANCE",
+    "Demo",
+    "DemoError",
+    "DemoSet",
+    "check_orientations",
+    "check_samples",
+    "first_problems",
+    "unit_quaternions",
+]
 
 UNIT_TOLERANCE = 1e-6
 """How far from 1 the norm of an input quaternion may be."""
@@ -73,9 +82,10 @@ def first_problems(t, x):  # pragma: no cover - compiled
 
 
 @numba.njit(cache=True, nogil=True)
-def _normalized(q, tolerance):  # pragma: no cover - compiled
+def unit_quaternions(q, tolerance):  # pragma: no cover - compiled
     """``q`` (n, 4) divided by its norms, or an empty array when a norm is more than ``tolerance`` off 1 (or not
-    finite): one pass, for the compiled callers that check the values themselves."""
+    finite): one pass, for the callers that check the values themselves (:func:`check_orientations` without a scan,
+    the online pose stream, which so normalizes its input as the batch does)."""
     out = np.empty_like(q)
     for i in range(q.shape[0]):
         norm = np.sqrt(q[i, 0] * q[i, 0] + q[i, 1] * q[i, 1] + q[i, 2] * q[i, 2] + q[i, 3] * q[i, 3])
@@ -168,7 +178,7 @@ def check_orientations(
     if q.shape[0] != n_samples:
         raise DemoError(f"{where}: t has {n_samples} samples but q has {q.shape[0]}")
     if not scan and not normalize:  # the caller's compiled pass checks the values; a unit-enough input is normalized
-        unit = _normalized(q, UNIT_TOLERANCE)
+        unit = unit_quaternions(q, UNIT_TOLERANCE)
         return unit if unit.shape[0] == q.shape[0] else q
     finite = np.isfinite(q).all(axis=1)
     if not finite.all():

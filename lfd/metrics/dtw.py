@@ -16,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from lfd.metrics.geometry import _pair
+from lfd.metrics._kernel import _pair
 
 __all__ = ["dtw_path"]
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from lfd.metrics.geometry import _dtw_score, _pair
+from lfd.metrics._kernel import _dtw_score, _pair
 from lfd.sampling._kernel import _angle
 
 __all__ = ["angular_hausdorff", "orientation_metrics", "pose_dtw_score"]

@@ -27,7 +27,7 @@ import numba
 import numpy as np
 from numba import types
 
-from lfd.demos import UNIT_TOLERANCE, DemoError, _normalized
+from lfd.demos import UNIT_TOLERANCE, DemoError, unit_quaternions
 from lfd.sampling._kernel import (
     _NORM_SQ_HIGH,
     _NORM_SQ_LOW,
@@ -521,7 +521,7 @@ class PoseStream:
     Notes
     -----
     Quaternions within 1e-6 of unit are divided by their norm first, by the function the batch uses
-    (``lfd.demos._normalized``), so that the outputs are the batch's bit for bit.
+    (:func:`lfd.demos.unit_quaternions`), so that the outputs are the batch's bit for bit.
     """
 
     def __init__(self, n_dims: int, delta: float, lam: float | None = None, tolerance: float | None = None,
@@ -583,7 +583,7 @@ class PoseStream:
                 raise DemoError(f"stream '{self.label}': times {t.shape}, positions {x.shape} and orientations "
                                 f"{q.shape} at sample {int(self._state[_SEEN])}, expected (n,), (n, {self.n_dims}) "
                                 "and (n, 4)")
-        unit = _normalized(q, UNIT_TOLERANCE)  # as check_orientations makes the batch's input unit
+        unit = unit_quaternions(q, UNIT_TOLERANCE)  # as check_orientations makes the batch's input unit
         q = unit if unit.shape[0] == q.shape[0] else q
         count = _NEED_ROOM
         while count == _NEED_ROOM:
