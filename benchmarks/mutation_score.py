@@ -81,10 +81,10 @@ POSE_SS = ("tests/test_pose_sampling.py::test_points_are_delta_apart_in_the_pose
            "tests/test_pose_sampling.py")
 
 SPATIAL, DELTA_PY, RESAMPLE = "lfd/sampling/spatial.py", "lfd/sampling/delta.py", "lfd/sampling/resample.py"
-POSE_PY = "lfd/sampling/pose.py"
+POSE_PY, SS_KERNEL = "lfd/sampling/pose.py", "lfd/sampling/_kernel.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
-EXPORT_PY, RUNNER_PY = "lfd/datasets/lerobot_export.py", "lfd/pipeline/runner.py"
+EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
 
 MUTANTS = [
     # --- spatial sampling
@@ -92,7 +92,7 @@ MUTANTS = [
            "    return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)",
            "    count = count - 1 if count > 2 else count\n    return SpatialSamples(out_ts[:count], out_x[:count], out_ts[capacity : capacity + count], delta)",
            SS),
-    Mutant("ss-backward-intersection", SPATIAL, "u = (a_dot_seg + math.sqrt(disc)) * inv_seg_sq",
+    Mutant("ss-backward-intersection", SS_KERNEL, "u = (a_dot_seg + math.sqrt(disc)) * inv_seg_sq",
            "u = (a_dot_seg - math.sqrt(disc)) * inv_seg_sq", SS),
     Mutant("ss-one-insertion-a-segment", SPATIAL,
            "            k += 1\n        if lower_sq <= dist_sq <= upper_sq:  # MATCH: the raw sample is the next output",
