@@ -83,6 +83,7 @@ POSE_SS = ("tests/test_pose_sampling.py::test_points_are_delta_apart_in_the_pose
 SPATIAL, DELTA_PY, RESAMPLE = "lfd/sampling/spatial.py", "lfd/sampling/delta.py", "lfd/sampling/resample.py"
 POSE_PY, SS_KERNEL = "lfd/sampling/pose.py", "lfd/sampling/_kernel.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
+METRICS_KERNEL = "lfd/metrics/_kernel.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
 
@@ -140,7 +141,7 @@ MUTANTS = [
     Mutant("hausdorff-one-direction", GEOMETRY,
            "return float(max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0]))",
            "return float(directed_hausdorff(a, b)[0])", METRICS),
-    Mutant("dtw-no-diagonal-step", GEOMETRY, "min(previous[j + 1], current[j], previous[j])",
+    Mutant("dtw-no-diagonal-step", METRICS_KERNEL, "min(previous[j + 1], current[j], previous[j])",
            "min(previous[j + 1], current[j])", METRICS),
     Mutant("synchrony-mask-one-side", SYNCHRONY, "(np.ptp(x, axis=2) > 0.0) & (np.ptp(y, axis=2) > 0.0)",
            "(np.ptp(x, axis=2) > 0.0)", METRICS),
@@ -255,7 +256,7 @@ HELD_OUT = [
            "results.append(_finish(t, x, q, out, count, delta, tolerance, lam, False, labels[i], has_positions))",
            (f"{H_SAMPLING}test_pose_end_point_keeps_the_hemisphere_of_the_outputs",
             f"{H_SAMPLING}test_pose_end_point_with_positions_in_the_set_path")),
-    Mutant("metrics-1d-read-as-one-point", GEOMETRY, "        values = values[:, None]",
+    Mutant("metrics-1d-read-as-one-point", METRICS_KERNEL, "        values = values[:, None]",
            "        values = values[None, :]",
            (f"{H_METRICS}test_hausdorff_of_1d_series_is_that_of_their_n_by_1_forms",
             f"{H_METRICS}test_dtw_score_of_1d_series_is_that_of_their_n_by_1_forms")),
