@@ -161,7 +161,8 @@ class GMR(Aligner):
         if mixture not in MIXTURES:
             raise ArgumentError("mixture", mixture, f"must be one of {MIXTURES}")
         if mixture == "bayesian" and n_components == "auto":
-            raise ValueError("n_components='auto': needs mixture='gaussian' (the bayesian mixture prunes on its own)")
+            raise ArgumentError("n_components", n_components, "needs mixture='gaussian' (the bayesian mixture prunes on "
+                                "its own)")
         self.phase = phase
         self.reference = reference
         self.n_components = n_components
