@@ -28,7 +28,7 @@ FLOORS: list[tuple[str, tuple[str, ...]]] = [
     ("measures", ("lfd.metrics",)),
     # spatial sampling, delta optimisation, uniform-time resampling, and re-timing a sampled curve
     ("sampling", ("lfd.sampling", "lfd.retime")),
-    # run-time streams and phase estimation (they read the sampling kernels and the measures' angle)
+    # run-time streams and phase estimation (they step with the sampling kernels)
     ("online", ("lfd.online",)),
     ("align", ("lfd.align",)),
     # every metric of one alignment (it reads an Alignment and the aligners' common grid)
