@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from lfd._arguments import positive
+from lfd._arguments import ArgumentError, positive
 from lfd.demos import Demo, DemoSet
 
 __all__ = ["ACT_OPTIONS", "PolicyRollout"]
@@ -94,7 +94,7 @@ class PolicyRollout:
         from lfd.lerobot import ENVIRONMENT_STATES
 
         if phase not in ENVIRONMENT_STATES:
-            raise ValueError(f"metrics.policy.phase must be one of {ENVIRONMENT_STATES}, got {phase!r}")
+            raise ArgumentError("phase", phase, f"must be one of {ENVIRONMENT_STATES}")
         self.phase, self.fps, self.steps, self.batch_size = phase, int(fps), int(steps), int(batch_size)
         self.seed, self.rollout_factor = int(seed), float(rollout_factor)
         self.tolerance = positive("tolerance", tolerance)
