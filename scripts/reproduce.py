@@ -93,6 +93,12 @@ def job_seconds(folder: str, overrides: list[str]) -> float:
     return max(matches, default=1.0)
 
 
+def _longest_job(experiment: str) -> float:
+    """The largest :data:`JOB_SECONDS` estimate among the sweeps of ``experiment``."""
+    folders = [folder for folder, _ in SWEEPS.get(experiment, [(experiment, [])])]
+    return max((seconds for (where, _), seconds in JOB_SECONDS.items() if where in folders), default=1.0)
+
+
 class _Planner:
     """Stands in for ``joblib.Parallel`` in Hydra's joblib launcher while a sweep is composed: it keeps the sweep's
     jobs (the launcher's own ``execute_job`` calls, which compose, write and run each job) and runs none, so that
@@ -163,8 +169,9 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
 
     Each sweep is composed by ``lfd -m`` in this process (:func:`lfd.cli.run`: its folder checks, ``multirun.yaml``,
     the launcher's log lines), but its jobs go to one pool of the launcher's settings (2 loky workers) for all
-    experiments, longest first, started while the later sweeps are still composed: a short sweep no longer leaves a
-    core idle at its end, and every worker imports lfd and loads its kernels once. Each job is the launcher's own
+    experiments, longest first, started while the later sweeps are still composed (the experiments with the longest
+    jobs first): a short sweep no longer leaves a core idle at its end, and every worker imports lfd and loads its
+    kernels once. Each job is the launcher's own
     ``execute_job`` call, so every job folder holds what ``lfd -m`` writes.
     """
     import threading
@@ -200,7 +207,7 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     folders: dict[str, str] = {}
     _core.Parallel = planner
     try:
-        for experiment in experiments:
+        for experiment in sorted(experiments, key=lambda name: -_longest_job(name)):  # the long jobs queued first
             for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
                 planner.folder = folder
                 sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / folder}"]
