@@ -26,6 +26,22 @@ settings.register_profile("explore", derandomize=False, max_examples=500)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
 
+#: Test files whose tests wait on real ``lfd`` processes, a notebook kernel or a policy's training, about the longest
+#: first. They run first (each file whole, so its module fixtures are built once a worker), and the two xdist workers
+#: end on short tests, not one waiting on the other's last long one. A file not named keeps its place after them.
+SLOW_FILES = [
+    "test_reliability_cli.py", "test_exit_codes.py", "test_lerobot.py", "test_notebook.py",
+    "test_online_environment.py", "test_pipeline_sweep.py", "test_cold_start.py", "test_resume_refusals.py",
+    "test_pipeline.py", "test_reliability_ray.py", "test_conf.py", "test_sections_render.py", "test_rosbag.py",
+    "test_readme.py", "test_dtan.py",
+]
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: index for index, name in enumerate(SLOW_FILES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(SLOW_FILES)))  # stable: the order within a file stays
+
+
 @pytest.fixture(scope="session")
 def autolab_root() -> Path:
     """The folder holding ``Panda_CoManipulation_Data/17/symbol_data.mat``: the copy shipped inside lfd."""

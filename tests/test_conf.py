@@ -30,17 +30,19 @@ def _compose(overrides: list[str]):
         return compose("config", overrides=overrides, return_hydra_config=True)
 
 
-def _build_stages(config) -> list[object]:
-    built = []
+def _stage_nodes(config) -> list:
+    nodes = []
     for key in ("dataset", "resample", "align"):
         node = config.get(key)
         if node is not None:
             if "repo_id" in node.keys() and OmegaConf.is_missing(node, "repo_id"):
                 node = OmegaConf.merge(node, {"repo_id": "lfd/test"})
-            built.append(instantiate(node))
-    for node in (config.get("metrics") or {}).values():
-        built.append(instantiate(node))
-    return built
+            nodes.append(node)
+    return [*nodes, *(config.get("metrics") or {}).values()]
+
+
+def _build_stages(config) -> list[object]:
+    return [instantiate(node) for node in _stage_nodes(config)]
 
 
 @pytest.mark.parametrize(
@@ -63,15 +65,21 @@ def test_launcher_configs_compose(launcher):
 
 
 def test_experiment_sweeps_name_existing_choices():
+    built = set()  # each distinct stage config (resolved) is built once: the same config builds the same stage
     for experiment in _options("experiment"):
         config = _compose([f"experiment={experiment}"])
         assert config.experiment_id == experiment
         params = config.hydra.sweeper.params or {}
         choices = {key: str(values).split(",") for key, values in params.items()}
-        for key, values in choices.items():
-            for value in values:  # a job of the sweep for each value: the other keys at their first value
-                job = [f"{other}={value if other == key else options[0]}" for other, options in choices.items()]
-                _build_stages(_compose([f"experiment={experiment}", *job]))
+        jobs = dict.fromkeys(  # a job of the sweep for each value, the other keys at their first value (once)
+            tuple(f"{other}={value if other == key else options[0]}" for other, options in choices.items())
+            for key, values in choices.items() for value in values)
+        for job in jobs:
+            for node in _stage_nodes(_compose([f"experiment={experiment}", *job])):
+                text = OmegaConf.to_yaml(node, resolve=True)
+                if text not in built:
+                    built.add(text)
+                    instantiate(node)
 
 
 def test_instantiate_refuses_targets_outside_the_allow_list():

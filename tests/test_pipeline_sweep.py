@@ -7,9 +7,12 @@ import subprocess
 import sys
 
 import pandas as pd
+import pytest
+
+from lfd.cli import report_main
 
 
-def test_tiny_joblib_sweep_runs_and_reports(tmp_path):
+def test_tiny_joblib_sweep_runs_and_reports(tmp_path, capsys):
     sweep = tmp_path / "sweep"
     arguments = [
         "-m", "dataset=synthetic", "dataset.n_sets=2", "dataset.n_demos=3", "dataset.n_samples=300",
@@ -24,9 +27,9 @@ def test_tiny_joblib_sweep_runs_and_reports(tmp_path):
         table = pd.read_csv(sweep / job / "metrics.csv", keep_default_na=False)
         assert len(table) == 2 and (table["error"] == "").all(), table["error"].tolist()
         assert {"truth_hausdorff", "hausdorff", "rho"} <= set(table.columns)
-    report = subprocess.run([sys.executable, "-c", "from lfd.cli import report_main; report_main()", str(sweep)],
-                            capture_output=True, text=True, timeout=300)
-    assert report.returncode == 0, report.stderr[-3000:]
+    with pytest.raises(SystemExit) as report:  # lfd-report in this process: what it writes is what is checked
+        report_main([str(sweep)])
+    assert report.value.code == 0, capsys.readouterr().err[-3000:]
     text = (sweep / "report.md").read_text()
     assert "SS/EUCLIDEAN" in text and "SS/GMR" in text
     assert (sweep / "figures").is_dir() and any((sweep / "figures").glob("*.png"))
