@@ -258,7 +258,8 @@ def test_stamp_covers_every_file_that_defines_a_kernel(tmp_path):
     from lfd._cache import KERNEL_LINE, PACKAGE, kernel_sources
 
     sources = {path.relative_to(PACKAGE).as_posix() for path in kernel_sources()}
-    assert {"demos.py", "sampling/spatial.py", "sampling/pose.py", "metrics/geometry.py", "align/_grid.py"} <= sources
+    assert {"demos.py", "sampling/spatial.py", "sampling/pose.py", "sampling/_kernel.py", "metrics/_kernel.py",
+            "align/_grid.py"} <= sources
     for path in PACKAGE.rglob("*.py"):
         text = path.read_text()
         decorated = any(line.lstrip().startswith(("@numba.njit", "@numba.jit", "@njit", "@intrinsic"))
