@@ -157,15 +157,16 @@ class _Queue:
             yield delayed(_timed)(folder, function, args, kwargs)
 
 
-def _timed(folder: str, function, args, kwargs) -> tuple[str, float, float, object]:
-    """Run one job in a worker: its sweep folder, wall and CPU seconds, and Hydra's JobReturn."""
+def _timed(folder: str, function, args, kwargs) -> tuple[str, int, float, float, object]:
+    """Run one job in a worker: its sweep folder and number, wall and CPU seconds, and Hydra's JobReturn."""
     wall, cpu = time.perf_counter(), time.process_time()
     result = function(*args, **kwargs)
-    return folder, time.perf_counter() - wall, time.process_time() - cpu, result
+    return folder, args[0], time.perf_counter() - wall, time.process_time() - cpu, result  # execute_job(idx, ...)
 
 
 def run(out: Path, experiments: list[str], command: str) -> dict:
-    """Run the sweeps of ``experiments`` into ``out`` through one pool; their times, saved as ``out/wall_times.json``.
+    """Run the sweeps of ``experiments`` into ``out`` through one pool; their times, saved as ``out/wall_times.json``
+    (the total wall time; per experiment the sum of its jobs' wall and CPU seconds; every job's own).
 
     Each sweep is composed by ``lfd -m`` in this process (:func:`lfd.cli.run`: its folder checks, ``multirun.yaml``,
     the launcher's log lines), but its jobs go to one pool of the launcher's settings (2 loky workers) for all
@@ -227,9 +228,13 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     total = time.perf_counter() - start
     walls = {experiment: 0.0 for experiment in experiments}
     cpus = {experiment: 0.0 for experiment in experiments}
-    for folder, wall, cpu, result in results:
+    jobs = []
+    for folder, number, wall, cpu, result in results:
         walls[folders[folder]] += wall
         cpus[folders[folder]] += cpu
+        jobs.append({"folder": folder, "job": number, "wall": wall, "cpu": cpu})
+        if getattr(result, "status", None) is not None and result.status.name != "COMPLETED":
+            print(f"reproduce: job {folder}/{number} failed: {result._return_value}", file=sys.stderr)
     for folder, experiment in folders.items():
         status = completeness(out / folder)
         if not status.complete or status.failed_groups or status.count("refused"):
@@ -238,7 +243,7 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     for experiment in experiments:
         print(f"reproduce: {experiment}: jobs {walls[experiment]:.0f} s wall, {cpus[experiment]:.0f} s CPU",
               flush=True)
-    timing = {"command": command, "walls": walls, "cpus": cpus, "total": total, "cores": os.cpu_count(),
+    timing = {"command": command, "walls": walls, "cpus": cpus, "jobs": jobs, "total": total, "cores": os.cpu_count(),
               "load_start": load_start, "load_end": os.getloadavg()[0]}
     (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
     return timing
