@@ -44,6 +44,7 @@ from sklearn.mixture import BayesianGaussianMixture, GaussianMixture
 from threadpoolctl import threadpool_limits
 
 from lfd.align._grid import domain, normalized_parameter, warp_onto
+from lfd.align._mixture import Mixture, fit_mixture
 from lfd.align.base import Aligner, Alignment
 from lfd.align.orientation import TangentSpace
 from lfd.demos import DemoError, DemoSet
@@ -246,33 +247,37 @@ class GMR(Aligner):
             learned["orientation_covariance"] = covariance[:, n_dims:, n_dims:]
         return Alignment(barycenter, aligned, self.name, learned, converged=bool(mixture.converged_), **pose)
 
-    def _mixture(self, rows: np.ndarray, name: str) -> tuple[GaussianMixture | BayesianGaussianMixture, dict]:
-        """The fitted mixture on ``rows`` (n_rows, 1 + d), and with ``n_components="auto"`` the BIC of each count."""
-        settings = dict(covariance_type=self.covariance_type, init_params=self.init_params, max_iter=self.max_iter,
-                        random_state=self.random_state)
+    def _mixture(self, rows: np.ndarray, name: str) -> tuple[Mixture | GaussianMixture | BayesianGaussianMixture, dict]:
+        """The fitted mixture on ``rows`` (n_rows, 1 + d), and with ``n_components="auto"`` the BIC of each count.
+
+        scikit-learn's mixture, fitted by lfd's compiled EM where :func:`lfd.align._mixture.covers` the options.
+        """
+        def fit(n_components: int, data: np.ndarray) -> Mixture | GaussianMixture | BayesianGaussianMixture:
+            return fit_mixture(data, n_components, bayesian=self.mixture == "bayesian",
+                               weight_concentration_prior=self.weight_concentration_prior,
+                               covariance_type=self.covariance_type, init_params=self.init_params,
+                               max_iter=self.max_iter, random_state=self.random_state)
+
         bic: dict[int, float] = {}
         # the mixture's linear algebra is on (1 + d)-sized matrices: BLAS threads only contend (10x slower under load)
         with warnings.catch_warnings(), threadpool_limits(limits=1, user_api="blas"):
             warnings.simplefilter("ignore", ConvergenceWarning)  # reported through ``converged`` and the base's log
             if self.mixture == "bayesian":
-                mixture = BayesianGaussianMixture(n_components=self.n_components,
-                                                  weight_concentration_prior=self.weight_concentration_prior,
-                                                  **settings)
+                mixture = fit(self.n_components, rows)
             elif self.n_components == "auto":  # BIC on at most AUTO_ROWS rows (every k-th), the best count on all
                 scored = rows[:: -(-len(rows) // AUTO_ROWS)]
                 for k in (k for k in AUTO_COMPONENTS if k <= len(scored)):
-                    bic[k] = float(GaussianMixture(n_components=k, **settings).fit(scored).bic(scored))
-                mixture = GaussianMixture(n_components=min(bic, key=bic.get), **settings)
+                    bic[k] = float(fit(k, scored).bic(scored))
+                mixture = fit(min(bic, key=bic.get), rows)
             elif self.n_components > len(rows):
                 raise DemoError(f"n_components={self.n_components}: more than the {len(rows)} points (rows [phase, x]) "
                                 f"of set '{name}'; use at most {len(rows)}, or 'auto'")
             else:
-                mixture = GaussianMixture(n_components=self.n_components, **settings)
-            mixture.fit(rows)
+                mixture = fit(self.n_components, rows)
         return mixture, bic
 
 
-def _full_covariances(mixture: GaussianMixture | BayesianGaussianMixture, n_features: int) -> np.ndarray:
+def _full_covariances(mixture: Mixture | GaussianMixture | BayesianGaussianMixture, n_features: int) -> np.ndarray:
     """The mixture's covariances as (n_components, n_features, n_features) whatever its covariance_type."""
     covariances = mixture.covariances_
     kind = mixture.covariance_type
