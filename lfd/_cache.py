@@ -18,8 +18,8 @@ What this adds to numba's ``cache=True``:
 
 - **Versions.** A cache written by another lfd or numba is never read: the folder names both versions, and numba's
   index records its own. Each index is stamped with :func:`sources_stamp` too (the folder's stamp in full), not
-  numba's per-file stamp, so a kernel that calls a kernel of another file (pose SS calls the quaternion
-  angle of ``lfd.sampling._kernel``) is compiled again when either changes; numba's per-file stamp would keep the stale one.
+  numba's per-file stamp, so a kernel that calls a kernel of another file (pose SS calls the quaternion angle of
+  ``lfd.sampling._kernel``) is compiled again when either changes; numba's per-file stamp would keep the stale one.
 - **Stale folders.** Every ``import lfd`` marks its folder used (its modification time, when the folder exists and
   can be written). :func:`prune_stale` (run by ``python -m lfd.warm``) removes, in the same root, the folders of lfd's
   naming (``lfd-*-numba-*``) of other versions or sources that no process has used for :data:`STALE_AFTER` seconds
