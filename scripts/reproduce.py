@@ -177,6 +177,7 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     """
     import threading
 
+    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
     from hydra_plugins.hydra_joblib_launcher import _core
     from joblib import Parallel
 
@@ -207,6 +208,10 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     pool.start()
     folders: dict[str, str] = {}
     _core.Parallel = planner
+    # lfd -m composes every job and builds its stages before any runs (lfd.cli.RunGuard); the sweeper's own check
+    # composes each job once more in this process, on the path of every job's start (0.3 s of CPU a job)
+    BasicSweeper.validate_batch_is_legal = lambda self, batch: None
+    composing = time.process_time()
     try:
         for experiment in sorted(experiments, key=lambda name: -_longest_job(name)):  # the long jobs queued first
             for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
@@ -219,6 +224,8 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
                     folders[folder] = experiment
     finally:
         _core.Parallel = Parallel
+        del BasicSweeper.validate_batch_is_legal  # the Sweeper's method again
+        composing = time.process_time() - composing  # this process's CPU (the pool thread's share is small)
         queue.close()
         pool.join()
     if pool_error:
@@ -243,8 +250,9 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     for experiment in experiments:
         print(f"reproduce: {experiment}: jobs {walls[experiment]:.0f} s wall, {cpus[experiment]:.0f} s CPU",
               flush=True)
-    timing = {"command": command, "walls": walls, "cpus": cpus, "jobs": jobs, "total": total, "cores": os.cpu_count(),
-              "load_start": load_start, "load_end": os.getloadavg()[0]}
+    print(f"reproduce: composing the sweeps took {composing:.0f} s of CPU in this process", flush=True)
+    timing = {"command": command, "walls": walls, "cpus": cpus, "jobs": jobs, "compose_cpu": composing, "total": total,
+              "cores": os.cpu_count(), "load_start": load_start, "load_end": os.getloadavg()[0]}
     (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
     return timing
 
