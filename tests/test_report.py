@@ -13,7 +13,7 @@ from lfd.align import Euclidean
 from lfd.demos import DemoSet
 from lfd.pipeline import Pipeline, SpatialResample
 from lfd.report import read_runs, write_report
-from lfd.report import figures
+from lfd import figures
 from lfd.report.tables import PAPER_T2, T2_BETTER
 
 

@@ -35,9 +35,10 @@ FLOORS: list[tuple[str, tuple[str, ...]]] = [
     ("scores", ("lfd.metrics.summary",)),
     # loaders, and the LeRobot format in both directions (its run-time state reads lfd.online)
     ("datasets", ("lfd.datasets", "lfd.lerobot")),
-    # stages and the runner; the runner draws each run's overlay with report.figures, a leaf of matplotlib
-    # functions that reads nothing of lfd
-    ("pipeline", ("lfd.pipeline", "lfd.report.figures")),
+    # figures, one function per figure (matplotlib only: it reads nothing of lfd), drawn by the runner and the report
+    ("figures", ("lfd.figures",)),
+    # stages and the runner
+    ("pipeline", ("lfd.pipeline",)),
     ("report", ("lfd.report",)),
     # the package face (re-exports for notebooks), the command line and the cache warmer it runs
     ("cli", ("lfd", "lfd.cli", "lfd.warm")),

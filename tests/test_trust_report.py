@@ -14,7 +14,7 @@ from lfd.align import Euclidean
 from lfd.demos import DemoSet
 from lfd.pipeline import AlignmentMetrics, Pipeline, SpatialResample
 from lfd.report import write_report
-from lfd.report import figures
+from lfd import figures
 from lfd.report.tables import METHOD_NAMES
 
 

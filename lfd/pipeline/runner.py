@@ -527,7 +527,7 @@ class Pipeline:
         """The overlay figure of every group, from the saved arrays."""
         import matplotlib.pyplot as plt
 
-        from lfd.report.figures import barycenter_overlays
+        from lfd.figures import barycenter_overlays
 
         groups = {}
         for name, file in zip(names, files, strict=True):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lfd.report import figures
+from lfd import figures
 from lfd.report.rows import T3_LABELS, label_order
 
 __all__ = ["group_arrays", "overlays"]

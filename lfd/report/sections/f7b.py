@@ -7,7 +7,8 @@ import json
 
 import numpy as np
 
-from lfd.report import claims, figures
+from lfd import figures
+from lfd.report import claims
 from lfd.report.format import markdown_table, verdict_line
 from lfd.report.rows import GEOMETRY, label_order, values_table
 from lfd.report.tables import METRIC_NAMES, demo_values

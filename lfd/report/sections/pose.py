@@ -1,7 +1,7 @@
 """The pose section of the report (``experiment=pose``): errors against the true pose path, the verdict, 3-D frames.
 
 The verdict is computed here from the rows (:func:`angle_verdict`); :func:`section` only renders it, with the table
-and the figure (:func:`lfd.report.figures.pose_frames`).
+and the figure (:func:`lfd.figures.pose_frames`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from lfd.report.arrays import group_arrays
-from lfd.report.figures import pose_frames
+from lfd.figures import pose_frames
 from lfd.report.format import markdown_table, mean_std
 
 __all__ = ["POSE_LABELS", "POSE_METRICS", "SECTIONS", "angle_verdict", "section"]

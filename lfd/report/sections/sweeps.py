@@ -3,7 +3,8 @@ one table over the parameter, the claim's verdict, the metrics against the param
 
 from __future__ import annotations
 
-from lfd.report import claims, figures
+from lfd import figures
+from lfd.report import claims
 from lfd.report.format import verdict_line
 from lfd.report.rows import GEOMETRY, values_table
 from lfd.report.tables import METRIC_NAMES, demo_values

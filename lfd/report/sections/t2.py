@@ -6,7 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
-from lfd.report import claims, figures
+from lfd import figures
+from lfd.report import claims
 from lfd.report.arrays import group_arrays
 from lfd.report.format import markdown_table, verdict_line
 from lfd.report.rows import SYNCHRONY, T2_METHODS, expected_groups, method_name, method_order, setting

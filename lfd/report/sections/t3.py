@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from lfd.report import claims, figures
+from lfd import figures
+from lfd.report import claims
 from lfd.report.arrays import overlays
 from lfd.report.format import markdown_table, mean_std, verdict_line
 from lfd.report.rows import GEOMETRY, T3_LABELS, TRUTH, label_order

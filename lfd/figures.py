@@ -1,4 +1,5 @@
-"""Figures of a run, one function per figure, each returning a matplotlib Figure (the report saves them).
+"""Figures of lfd's results, one function per figure, each returning a matplotlib Figure (the runner and the report
+save them).
 
 Tables passed in are long tables of values (:func:`lfd.report.tables.demo_values`: one row per (run, group, demo,
 metric), with columns ``metric`` and ``value`` beside the run's settings), so a box holds one point per demonstration.
