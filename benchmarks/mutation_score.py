@@ -69,7 +69,8 @@ ALIGN = ("tests/test_align_methods.py::test_euclidean_equals_tslearn",)
 CPAB = ("tests/test_dtan_cpab.py::test_transform_passes_gradcheck",
         "tests/test_dtan_cpab.py::test_gradcheck_where_points_cross_whole_cells",
         "tests/test_dtan_cpab.py::test_basis_spans_continuous_fields",
-        "tests/test_dtan_cpab.py::test_warps_are_monotone_and_keep_the_end_points")
+        "tests/test_dtan_cpab.py::test_warps_are_monotone_and_keep_the_end_points",
+        "tests/test_dtan_flow_kernel.py")
 EXPORT = ("tests/test_lerobot_frames.py",)
 FRAMES = "test_every_frame_of_the_export_is_what_was_written"
 RUNNER = ("tests/test_stage_failures.py::test_a_failing_stage_is_recorded_in_its_row_and_the_run_goes_on[align-1]",
@@ -85,6 +86,7 @@ POSE_PY, SS_KERNEL = "lfd/sampling/pose.py", "lfd/sampling/_kernel.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
 METRICS_KERNEL = "lfd/metrics/_kernel.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
+FLOW_PY = "lfd/align/dtan/_flow_kernel.py"
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
 
 MUTANTS = [
@@ -173,6 +175,11 @@ MUTANTS = [
            CPAB),
     Mutant("cpab-crossing-gradient-sign", CPAB_PY, "return origin * ib + (gap / v) ** 2 * ratio, ib",
            "return origin * ib - (gap / v) ** 2 * ratio, ib", CPAB),
+    # the same two gradient terms in the compiled CPU flow (lfd/align/dtan/_flow_kernel.py)
+    Mutant("flow-offset-gradient-sign", FLOW_PY, "d_offset = r * _expm1_ratio(z)", "d_offset = -r * _expm1_ratio(z)",
+           CPAB),
+    Mutant("flow-crossing-gradient-sign", FLOW_PY, "return origin * ib + step * step * ratio, ib",
+           "return origin * ib - step * step * ratio, ib", CPAB),
     Mutant("cpab-zero-boundary-at-one-wrong", CPAB_PY, "last[-2:] = (1.0, 1.0)", "last[-2:] = (0.0, 1.0)", CPAB),
     # --- LeRobot export
     Mutant("export-last-action-previous", EXPORT_PY, "np.concatenate([state[1:], state[-1:]])",
