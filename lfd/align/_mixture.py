@@ -14,10 +14,15 @@ responsibilities (:func:`_e_step`), and the M-step's sums over rows (:func:`_mom
 cached on disk (:mod:`lfd._cache`). The per-component algebra (the priors' updates, digamma, the Cholesky factors
 of the precisions, the lower bound) is numpy and scipy in scikit-learn's own order of operations, on a few numbers.
 Every row-wise expression mirrors scikit-learn's (``X @ P - mu @ P``, then the squared norm; numpy's pairwise order
-of the short sums over components); where scikit-learn calls BLAS (``X @ P``, ``resp.T @ X``, the scatter
-matrices) the kernels sum in row order, so the last digits differ: the fitted weights, means and covariances equal
-scikit-learn's to about 1e-12 relative (tests/test_mixture_parity.py). scikit-learn's last E-step after the loop
-is left out: it only makes ``fit_predict``'s labels, which lfd does not read.
+of the short sums over components; the log-sum-exp of ``sklearn.utils._array_api._logsumexp``). Where scikit-learn
+calls BLAS (``X @ P``, ``resp.T @ X``, the scatter matrices) the kernels sum in their own order (interleaved
+running sums, which vectorize), the scatter matrices are computed on their upper triangle and mirrored, and a
+responsibility is ``exp(w - max) / (m (1 + s))`` rather than a second ``exp``: the last digits differ. The fitted
+weights, means, covariances and the lower bound equal scikit-learn's to 1e-10 relative (about 1e-12 on the paper's
+rows), the iteration count and convergence exactly (tests/test_mixture_parity.py). scikit-learn's last E-step
+after the loop is left out: it only makes ``fit_predict``'s labels, which lfd does not read. KMeans and the small
+solves run on one thread (their OpenMP and BLAS threads only wait for each other on a busy machine; the labels are
+the same).
 
 Other options (covariance types other than "full", other initialisations) fit scikit-learn's estimators
 themselves: the one rule is :func:`covers`.
@@ -309,17 +314,8 @@ class _Bayesian:
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
-def _numpy_sum(values, n):  # pragma: no cover - compiled
-    """``values[:n].sum()`` in numpy's pairwise order: one running sum below 8 terms, 8 of them up to 128 terms,
-    halves (a multiple of 8 first) above."""
-    if n > 128:
-        return _numpy_sum_halves(values, n)
-    return _numpy_sum_block(values, n)
-
-
-@numba.njit(cache=True, nogil=True, inline="always")
 def _numpy_sum_block(values, n):  # pragma: no cover - compiled
-    """:func:`_numpy_sum` of at most 128 terms."""
+    """``values[:n].sum()`` in numpy's pairwise order, n <= 128: one running sum below 8 terms, else 8 of them."""
     if n < 8:
         total = -0.0
         for i in range(n):
@@ -347,7 +343,7 @@ def _numpy_sum_block(values, n):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def _numpy_sum_halves(values, n):  # pragma: no cover - compiled
-    """:func:`_numpy_sum` of more than 128 terms: the two halves' sums added."""
+    """``values[:n].sum()`` in numpy's pairwise order, n > 128: the sums of two halves (a multiple of 8 first)."""
     half = n // 2
     half -= half % 8
     rest = values[half:]
@@ -422,7 +418,10 @@ def _e_step(Xt, projected, precisions_chol, constant, terms, resp, log_norm, cou
                 else:
                     exponent = weighted[k, q] - shift
                     shifted[k] = math.exp(exponent) if exponent > -746.0 else 0.0  # exp underflows to 0 below
-            total = _numpy_sum(shifted, n_components)
+            if n_components <= 128:
+                total = _numpy_sum_block(shifted, n_components)
+            else:
+                total = _numpy_sum_halves(shifted, n_components)
             if total != 0.0:
                 total /= ties
             norm = math.log1p(total) + (math.log(ties) if ties > 1 else 0.0) + largest
