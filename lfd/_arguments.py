@@ -12,7 +12,7 @@ from collections.abc import Collection, Mapping, Sequence
 from numbers import Integral, Real
 from typing import Any
 
-__all__ = ["ArgumentError", "count", "finite", "non_negative", "positive"]
+__all__ = ["ArgumentError", "count", "finite", "non_negative", "one_of", "positive"]
 
 
 class ArgumentError(ValueError):
@@ -110,3 +110,16 @@ def count(argument: str, value: Any, least: int, words: Collection[str] = ()) ->
         raise ArgumentError(argument, value, f"must be an integer >= {least}" + "".join(f" or '{word}'"
                                                                                           for word in words))
     return int(value)
+
+
+def one_of(argument: str, value: Any, choices: Sequence[Any]) -> Any:
+    """``value`` as given, refused unless one of ``choices`` (a method, a loss, a phase).
+
+    Raises
+    ------
+    ArgumentError
+        ``<argument>=<value>: must be one of (<choices>)``.
+    """
+    if value not in tuple(choices):
+        raise ArgumentError(argument, value, f"must be one of {tuple(choices)}")
+    return value

@@ -135,9 +135,8 @@ def test_a_30_sample_demo_is_accepted_when_the_net_sees_150_points():
 
 
 def test_a_grid_shorter_than_the_receptive_field_is_refused():
-    demos = DemoSet.from_arrays(warped_demos(3), name="few points")
-    with pytest.raises(ValueError, match=r"dtan: n_points=40 is shorter than .*receptive field \(53 samples\)"):
-        DTAN(n_points=40).fit(demos)
+    with pytest.raises(ValueError, match=r"^n_points=40: must be >= 53, the localization net's receptive field"):
+        DTAN(n_points=40)
     with pytest.raises(ValueError, match="receptive field"):
         train_dtan(warped_demos(3)[:, :40])
 
@@ -161,10 +160,15 @@ def test_without_the_prior_the_loss_is_the_data_term_alone():
 
 def test_bad_settings_and_inputs_are_refused_before_training():
     demos = DemoSet.from_arrays(warped_demos(3), name="warped")
-    with pytest.raises(ValueError, match="at least 2 cells"):
-        DTAN(n_cells=1).fit(demos)
-    with pytest.raises(ValueError, match="loss must be one of"):
-        DTAN(loss="l1").fit(demos)
+    # refused when built (lfd._arguments), in the words the command line prefixes with its key
+    with pytest.raises(ValueError, match=r"^n_cells=1: must be an integer >= 2$"):
+        DTAN(n_cells=1)
+    with pytest.raises(ValueError, match=r"^loss=l1: must be one of \('variance', 'mse_input'\)$"):
+        DTAN(loss="l1")
+    with pytest.raises(ValueError, match=r"^parameter=space: must be one of"):
+        DTAN(parameter="space")
+    with pytest.raises(ValueError, match=r"^lr=0: must be > 0$"):
+        DTAN(lr=0)
     with pytest.raises(DemoError, match="at least 2"):
         DTAN().fit(demos[:1])
     signals = warped_demos(3)

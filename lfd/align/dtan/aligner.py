@@ -16,12 +16,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from lfd._arguments import count
-from lfd.align._grid import common_grid, domain, normalized_parameter
+from lfd._arguments import ArgumentError, count, one_of, positive
+from lfd.align._grid import PARAMETERS, common_grid, domain, normalized_parameter
 from lfd.align.base import Aligner, Alignment, as_finite
 from lfd.align.dtan.bernstein import bernstein_resample
 from lfd.align.dtan.net import receptive_field
-from lfd.align.dtan.train import train_dtan
+from lfd.align.dtan.train import LOSSES, train_dtan
 from lfd.demos import DemoSet
 
 __all__ = ["DTAN"]
@@ -96,29 +96,27 @@ class DTAN(Aligner):
         seed: int = 0,
         progress: bool = False,
     ) -> None:
+        # the net sees every demo on the n_points grid, whatever its own length: that grid must clear the net
         self.n_points = count("n_points", n_points, 2)
-        self.n_cells = n_cells
+        if self.n_points < receptive_field():
+            raise ArgumentError("n_points", n_points, f"must be >= {receptive_field()}, the localization net's "
+                                "receptive field (every demo is resampled to n_points before it reaches the net)")
+        self.n_cells = count("n_cells", n_cells, 2)
         self.zero_boundary = zero_boundary
-        self.n_recurrences = n_recurrences
+        self.n_recurrences = count("n_recurrences", n_recurrences, 1)
         self.epochs = count("epochs", epochs, 1)
-        self.lr = lr
-        self.loss = loss
+        self.lr = positive("lr", lr)
+        self.loss = one_of("loss", loss, LOSSES)
         self.smoothness_prior = smoothness_prior
         self.length_scale = length_scale
         self.prior_variance = prior_variance
         self.bernstein_prep = bernstein_prep
-        self.parameter = parameter
+        self.parameter = one_of("parameter", parameter, PARAMETERS)
         self.device = device
         self.seed = seed
         self.progress = progress
 
     def _fit(self, demos: DemoSet) -> Alignment:
-        # the net sees every demo on the n_points grid, whatever its own length: that grid must clear the net
-        if self.n_points < receptive_field():
-            raise ValueError(
-                f"{self.name}: n_points={self.n_points} is shorter than the localization net's receptive field "
-                f"({receptive_field()} samples); every demo is resampled to n_points before it reaches the net"
-            )
         if self.bernstein_prep:
             parameter = domain(demos, self.parameter)
             prepared = np.stack(
