@@ -24,6 +24,10 @@ CASES = {
                        "n_components=0: must be an integer >= 1 or 'auto'"),
     "dtan-epochs": (lambda: DTAN(epochs=0), ["align=dtan", "align.epochs=0"], "align",
                     "epochs=0: must be an integer >= 1"),
+    "gmr-phase": (lambda: GMR(phase="space"), ["align=gmr", "align.phase=space"], "align",
+                  "phase=space: must be one of ('auto', 'time', 'arc_length', 'dtw', 'dtw_average')"),
+    "dtan-loss": (lambda: DTAN(loss="l1"), ["align=dtan", "align.loss=l1"], "align",
+                  "loss=l1: must be one of ('variance', 'mse_input')"),
 }
 
 

@@ -156,15 +156,14 @@ class GMR(Aligner):
         init_params: str = "kmeans",
         random_state: int | None = 0,
     ) -> None:
-        from lfd._arguments import ArgumentError, count
+        from lfd._arguments import ArgumentError, count, one_of
 
         n_components = count("n_components", n_components, 1, words=("auto",))
-        if mixture not in MIXTURES:
-            raise ArgumentError("mixture", mixture, f"must be one of {MIXTURES}")
+        one_of("mixture", mixture, MIXTURES)
         if mixture == "bayesian" and n_components == "auto":
             raise ArgumentError("n_components", n_components, "needs mixture='gaussian' (the bayesian mixture prunes on "
                                 "its own)")
-        self.phase = phase
+        self.phase = one_of("phase", phase, PHASES)
         self.reference = reference
         self.n_components = n_components
         self.n_points = count("n_points", n_points, 2)
@@ -178,8 +177,6 @@ class GMR(Aligner):
 
     def _phases(self, demos: DemoSet) -> tuple[str, list[np.ndarray], list[np.ndarray], list[np.ndarray]]:
         """Each demo's rows as (phase (n_i,), positions (n_i, d)), and the DTW paths when used."""
-        if self.phase not in PHASES:
-            raise ValueError(f"{self.name}: phase must be one of {PHASES}, got {self.phase!r}")
         if not self.phase.startswith("dtw"):
             phase = domain(demos, self.phase)
             phases = []
