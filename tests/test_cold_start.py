@@ -61,38 +61,6 @@ def test_import_lfd_loads_no_heavy_package(tmp_path):
     assert loaded == []
 
 
-def _readme_names() -> set[str]:
-    """Every ``from lfd... import a, b`` name and every ``lfd.x.y`` reference of README.md's code blocks."""
-    text = (ROOT / "README.md").read_text()
-    blocks = "\n".join(re.findall(r"```python\n(.*?)```", text, re.S))
-    names = set()
-    for module, imported in re.findall(r"^\s*from (lfd[\w.]*) import ([\w, ]+)", blocks, re.M):
-        names.update(f"{module}.{name.strip()}" for name in imported.split(",") if name.strip())
-    names.update(re.findall(r"\b(lfd(?:\.[A-Za-z_]\w*)+)", blocks))
-    return {name for name in names if not name.endswith((".t", ".x", ".s", ".barycenter"))}
-
-
-def _resolve(dotted: str):
-    """``a.b.c`` as user code reaches it: import the longest module prefix, then attributes."""
-    parts = dotted.split(".")
-    for cut in range(len(parts), 0, -1):
-        try:
-            value = importlib.import_module(".".join(parts[:cut]))
-        except ImportError:
-            continue
-        for part in parts[cut:]:
-            value = getattr(value, part)
-        return value
-    raise ImportError(dotted)
-
-
-def test_every_readme_name_imports_as_documented():
-    names = _readme_names()
-    assert len(names) >= 10 and "lfd.datasets.load_lasa" in names
-    for name in sorted(names):
-        assert _resolve(name) is not None, name
-
-
 @pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.lerobot", "lfd.metrics",
                                      "lfd.pipeline", "lfd.report", "lfd.sampling"])
 def test_every_exported_name_is_the_one_its_module_defines(package):

@@ -39,6 +39,23 @@ NAMES = sorted({name for document in DOCUMENTS
                 for name in _imported(document.read_text(), document.name)}, key=str)
 
 
+def _referenced(text: str) -> set[str]:
+    """Every dotted ``lfd.a.b`` the Python blocks of ``text`` reach through attributes (``lfd.sampling.sample_set``)."""
+    found = set()
+    for block in BLOCK.findall(text):
+        for node in ast.walk(ast.parse(block)):
+            parts = []
+            while isinstance(node, ast.Attribute):
+                parts.append(node.attr)
+                node = node.value
+            if parts and isinstance(node, ast.Name) and node.id == "lfd":
+                found.add(".".join(["lfd", *reversed(parts)]))
+    return found
+
+
+REFERENCES = sorted({name for document in DOCUMENTS for name in _referenced(document.read_text())})
+
+
 def test_the_readme_blocks_are_read():
     """The parse finds the README's imports (its quick start reads LASA and fits soft-DTW)."""
     assert len(NAMES) >= 10
@@ -76,3 +93,19 @@ def test_a_missing_name_is_named():
 def test_every_documented_name_imports(module, name):
     problem = _missing(module, name)
     assert problem is None, problem
+
+
+def test_an_attribute_reference_is_read_whole():
+    text = "```python\nimport lfd\nsets = lfd.sampling.sample_set(demos, 0.01).demos[0].x\n```\n"
+    assert _referenced(text) == {"lfd.sampling.sample_set", "lfd.sampling"}
+
+
+@pytest.mark.parametrize("dotted", REFERENCES)
+def test_every_documented_attribute_path_resolves(dotted):
+    """``lfd.a.b`` as user code reaches it: the longest importable module prefix, then its attributes."""
+    parts = dotted.split(".")
+    cut = max(cut for cut in range(1, len(parts) + 1) if _missing(".".join(parts[:cut]), None) is None)
+    value = importlib.import_module(".".join(parts[:cut]))
+    for index in range(cut, len(parts)):
+        assert hasattr(value, parts[index]), f"documented `{dotted}`: {'.'.join(parts[:index])} has no {parts[index]}"
+        value = getattr(value, parts[index])
