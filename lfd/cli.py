@@ -491,26 +491,41 @@ def _progress() -> str:
     return f"{len(state.get('done', []))} of {len(state.get('groups', []))} groups complete"
 
 
+def _is_resource_tracker(process) -> bool:
+    """multiprocessing's or loky's resource tracker: it ignores SIGINT and SIGTERM by design."""
+    import psutil
+
+    try:
+        return any("resource_tracker" in word for word in process.cmdline())
+    except psutil.Error:
+        return False
+
+
 def _stop_workers(timeout: float = 3.0) -> None:
-    """Terminate every process this one started (joblib / loky workers and theirs), then kill what is left."""
+    """Terminate every process this one started (joblib / loky workers and theirs), then kill what is left.
+
+    The resource trackers, which a SIGTERM does not stop, are killed at once: waiting ``timeout`` seconds for them
+    was the last 3 s of every sweep."""
     import psutil
 
     try:
         children = psutil.Process().children(recursive=True)
     except psutil.Error:
         return
-    for child in children:
+    trackers = [child for child in children if _is_resource_tracker(child)]
+    workers = [child for child in children if child not in trackers]
+    for child in workers:
         try:
             child.terminate()
         except psutil.Error:
             pass
-    _, alive = psutil.wait_procs(children, timeout=timeout)
-    for child in alive:
+    _, alive = psutil.wait_procs(workers, timeout=timeout)
+    for child in [*alive, *trackers]:
         try:
             child.kill()
         except psutil.Error:
             pass
-    psutil.wait_procs(alive, timeout=timeout)
+    psutil.wait_procs([*alive, *trackers], timeout=timeout)
 
 
 def _on_signal(number: int, frame) -> None:

@@ -23,6 +23,10 @@ from lfd.report.runs import completeness
 
 LFD = [sys.executable, "-c", "from lfd.cli import main; main()"]
 FAST = ["align=euclidean", "runner.progress=false"]
+#: the kill-and-resume runs: 8 of LASA's 30 shapes (a run's cost is mostly its start; each group adds ~0.1 s of CPU),
+#: enough groups that a signal sent after the first ones lands before the last
+SHAPES = "dataset.shapes=[Angle,BendedLine,CShape,GShape,JShape,Khamesh,Leaf_1,Sshape]"
+N_SHAPES = 8
 
 
 def _lfd(*arguments, cwd, timeout=300):
@@ -98,19 +102,19 @@ def test_a_run_whose_every_group_failed_exits_1_with_its_errors_in_the_table(tmp
 
 def test_a_single_run_killed_after_some_groups_keeps_them_and_resume_gives_the_uninterrupted_numbers(tmp_path):
     whole, cut = tmp_path / "whole", tmp_path / "cut"
-    run = _start("align=euclidean", f"hydra.run.dir={cut}", cwd=tmp_path)  # with its progress bar
+    run = _start("align=euclidean", SHAPES, f"hydra.run.dir={cut}", cwd=tmp_path)  # with its progress bar
     _wait_for(lambda: len(list((cut / "groups").glob("*.json"))) >= 2 or run.poll() is not None)
     run.send_signal(signal.SIGTERM)
     _, stderr = run.communicate(timeout=60)
     assert run.returncode == 128 + signal.SIGTERM, stderr[-2000:]
     assert re.search(r"^lfd: interrupted: ", stderr, re.M), "the line starts a line, not after the bar"
     kept = pd.read_csv(cut / "metrics.csv")
-    assert 2 <= len(kept) < 30, "the run must be cut after some groups, before the last"
-    assert f"interrupted: {len(kept)} of 30 groups complete" in stderr
+    assert 2 <= len(kept) < N_SHAPES, "the run must be cut after some groups, before the last"
+    assert f"interrupted: {len(kept)} of {N_SHAPES} groups complete" in stderr
     resumed = subprocess.run([*LFD, *_resume_command(stderr)], cwd=tmp_path, capture_output=True, text=True,
                              timeout=300)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
-    complete = _lfd(*FAST, f"hydra.run.dir={whole}", cwd=tmp_path)
+    complete = _lfd(*FAST, SHAPES, f"hydra.run.dir={whole}", cwd=tmp_path)
     assert complete.returncode == 0, complete.stderr[-2000:]
     assert (cut / "metrics.csv").read_bytes() == (whole / "metrics.csv").read_bytes()
     assert completeness(cut).complete
@@ -119,7 +123,8 @@ def test_a_single_run_killed_after_some_groups_keeps_them_and_resume_gives_the_u
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_a_signal_to_a_sweep_stops_every_worker_and_leaves_a_resumable_folder(tmp_path, signum):
     sweep = tmp_path / "sweep"
-    arguments = ["-m", *FAST, "resample.delta=0.02,0.03", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={sweep}"]
+    arguments = ["-m", *FAST, SHAPES, "resample.delta=0.02,0.03", "hydra.launcher.n_jobs=2",
+                 f"hydra.sweep.dir={sweep}"]
     run = _start(*arguments, cwd=tmp_path)
     _wait_for(lambda: any(sweep.glob("*/groups/*.json")) or run.poll() is not None)
     workers = [child.pid for child in psutil.Process(run.pid).children(recursive=True)]
@@ -143,7 +148,7 @@ def test_a_signal_to_a_sweep_stops_every_worker_and_leaves_a_resumable_folder(tm
                              timeout=600)
     assert resumed.returncode == 0, resumed.stderr[-2000:]
     status = completeness(sweep)
-    assert status.complete and [len(run.done) for run in status.runs] == [30, 30]
+    assert status.complete and [len(run.done) for run in status.runs] == [N_SHAPES, N_SHAPES]
     # a single run is refused in a sweep folder (here: in one of its jobs)
     refused = _lfd(*FAST, f"hydra.run.dir={sweep / '0'}", cwd=tmp_path)
     assert refused.returncode == 2 and "sweep folder" in refused.stderr
