@@ -21,8 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-# scipy.signal is imported where it is used: importing lfd, as every command-line call and worker does, stays fast
-# (multiSyncPy, which imports seaborn and pyplot, is not needed: its definitions are computed here).
+from lfd.metrics._spectral import csd, hilbert  # scipy.signal's, on NumPy's FFT: no 1 s import in every process
+
+# multiSyncPy, which imports seaborn and pyplot, is not needed: its definitions are computed here.
 
 __all__ = ["entropy", "equal_length", "l2", "rho", "sncsd", "stretch", "synchrony"]
 
@@ -97,9 +98,7 @@ def _rho(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     relative to it and that relative phase's circular mean ``phi_bar``, then ``|mean over the two signals of
     exp(i (phi - phi_bar))|`` averaged over time. The same operations in the same order, over all pairs at once.
     """
-    from scipy.signal import hilbert
-
-    phases = np.angle(hilbert(np.stack([x, y], axis=2), axis=-1))  # (D, d, 2, n)
+    phases = np.angle(hilbert(np.stack([x, y], axis=2)))  # (D, d, 2, n)
     q_dash = np.exp(phases * 1j).mean(axis=-2)  # (D, d, n)
     phi = phases - np.arctan2(q_dash.imag, q_dash.real)[..., None, :]
     phi_bar_dash = np.exp(phi * 1j).mean(axis=-1)  # (D, d, 2)
@@ -132,13 +131,11 @@ def _sncsd(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     As there: ``sum |P_xy|^2 / sum P_xx P_yy`` with ``scipy.signal.csd``, ``nperseg = n // 4`` below 1024 samples
     (scipy's default above).
     """
-    from scipy.signal import csd
-
     n = x.shape[-1]
-    nperseg = n // 4 if n // 256 < 4 else None
+    nperseg = n // 4 if n // 256 < 4 else 256
     with np.errstate(divide="ignore", invalid="ignore"):
-        p_xy = csd(x, y, nperseg=nperseg, axis=-1)[1]
-        p_xx, p_yy = csd(x, x, nperseg=nperseg, axis=-1)[1], csd(y, y, nperseg=nperseg, axis=-1)[1]
+        p_xy = csd(x, y, nperseg)
+        p_xx, p_yy = csd(x, x, nperseg), csd(y, y, nperseg)
         return np.real((np.abs(p_xy) ** 2).sum(axis=-1) / (p_xx * p_yy).sum(axis=-1))
 
 
