@@ -5,7 +5,7 @@
 Every experiment is an ``lfd -m experiment=<id>`` sweep into ``OUT/<id>`` (default ``multirun/reproduction-<time>``,
 git-ignored), composed in this process; the jobs of all of them run in one pool of the launcher's 2 worker processes,
 longest first (:func:`run`), so no core waits for a short sweep to end and each worker imports lfd and loads its
-compiled kernels once. Then ``lfd-report OUT`` writes ``report.md`` and ``figures/`` into ``--docs`` (default: OUT),
+compiled kernels once; T1, which times methods against each other, runs after them, alone. Then ``lfd-report OUT`` writes ``report.md`` and ``figures/`` into ``--docs`` (default: OUT),
 with the total wall time and each experiment's job times (``--docs docs`` writes ``docs/reproduction.md``).
 """
 
@@ -19,6 +19,9 @@ import time
 from pathlib import Path
 
 EXPERIMENTS = ["t1", "t2", "t3", "t3_synthetic", "f6a", "f6b", "f7b", "f1b", "pose"]
+
+#: Experiments that time methods against each other: each runs alone, after the pooled ones, with no job beside it.
+ALONE = ("t1",)
 
 #: DTAN with its own objective trains this many epochs here (conf/align/dtan_variance.yaml: 500; the T3 pipeline
 #: conf/pipeline/ss_dtan_variance.yaml sets the same 150): its loss is flat after ~150 (LASA Angle: 0.0173 at 150
@@ -165,8 +168,8 @@ def _timed(folder: str, function, args, kwargs) -> tuple[str, int, float, float,
 
 
 def run(out: Path, experiments: list[str], command: str) -> dict:
-    """Run the sweeps of ``experiments`` into ``out`` through one pool; their times, saved as ``out/wall_times.json``
-    (the total wall time; per experiment the sum of its jobs' wall and CPU seconds; every job's own).
+    """Run the sweeps of ``experiments`` into ``out`` through one pool; their times (the total wall time; per
+    experiment the sum of its jobs' wall and CPU seconds; every job's own).
 
     Each sweep is composed by ``lfd -m`` in this process (:func:`lfd.cli.run`: its folder checks, ``multirun.yaml``,
     the launcher's log lines), but its jobs go to one pool of the launcher's settings (2 loky workers) for all
@@ -251,10 +254,17 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
         print(f"reproduce: {experiment}: jobs {walls[experiment]:.0f} s wall, {cpus[experiment]:.0f} s CPU",
               flush=True)
     print(f"reproduce: composing the sweeps took {composing:.0f} s of CPU in this process", flush=True)
-    timing = {"command": command, "walls": walls, "cpus": cpus, "jobs": jobs, "compose_cpu": composing, "total": total,
-              "cores": os.cpu_count(), "load_start": load_start, "load_end": os.getloadavg()[0]}
-    (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
-    return timing
+    return {"command": command, "walls": walls, "cpus": cpus, "jobs": jobs, "compose_cpu": composing, "total": total,
+            "cores": os.cpu_count(), "load_start": load_start, "load_end": os.getloadavg()[0]}
+
+
+def _then(first: dict | None, second: dict) -> dict:
+    """The times of two runs one after the other, as one run's."""
+    if first is None:
+        return second
+    return {**first, "walls": {**first["walls"], **second["walls"]}, "cpus": {**first["cpus"], **second["cpus"]},
+            "jobs": first["jobs"] + second["jobs"], "compose_cpu": first["compose_cpu"] + second["compose_cpu"],
+            "total": first["total"] + second["total"], "load_end": second["load_end"]}
 
 
 def main() -> None:
@@ -274,7 +284,12 @@ def main() -> None:
     if arguments.report_only:
         timing = json.loads((out / "wall_times.json").read_text())
     else:
-        timing = run(out, arguments.only, command)
+        # T1 times DTW, cDTW, FastDTW and SS against each other: it runs after the pool, alone on the machine
+        pooled = [experiment for experiment in arguments.only if experiment not in ALONE]
+        timing = run(out, pooled, command) if pooled else None
+        for experiment in [experiment for experiment in arguments.only if experiment in ALONE]:
+            timing = _then(timing, run(out, [experiment], command))
+        (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
     walls, total, cpus = timing["walls"], timing["total"], timing.get("cpus", {})
     lines = [
         f"Full reproduction: `.venv/bin/python {timing['command']}` ({len(walls)} experiments, their jobs through one "
@@ -282,7 +297,7 @@ def main() -> None:
         f"{total / 60:.1f} minutes** wall time for the experiments (start-up and this report not included). The "
         f"machine is shared: its 1-minute load average was {timing['load_start']:.1f} at the start and "
         f"{timing['load_end']:.1f} at the end. Per experiment, the sum over its jobs (they run side by side with "
-        "other experiments' jobs):",
+        f"other experiments' jobs; {', '.join(ALONE)} alone, after them, as it times methods against each other):",
         "",
         "| experiment | jobs' wall time [s] | jobs' CPU time [s] |",
         "|---|---|---|",
