@@ -663,6 +663,12 @@ def _exit(code: int) -> None:
         except (OSError, ValueError):
             pass
     logging.shutdown()
+    ray = sys.modules.get("ray")  # the Ray launcher's local instance: Ray's own stop (1.7 s), where its raylet and
+    if ray is not None and ray.is_initialized():  # GCS server outlast a SIGTERM (_stop_workers: 3 s, then a kill)
+        try:
+            ray.shutdown()
+        except Exception:  # noqa: BLE001 - the run is over; _stop_workers ends what is left
+            pass
     _stop_workers()
     os._exit(code)
 
