@@ -84,7 +84,7 @@ POSE_SS = ("tests/test_pose_sampling.py::test_points_are_delta_apart_in_the_pose
 SPATIAL, DELTA_PY, RESAMPLE = "lfd/sampling/spatial.py", "lfd/sampling/delta.py", "lfd/sampling/resample.py"
 POSE_PY, SS_KERNEL = "lfd/sampling/pose.py", "lfd/sampling/_kernel.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
-METRICS_KERNEL = "lfd/metrics/_kernel.py"
+METRICS_KERNEL, SPECTRAL, MIXTURE = "lfd/metrics/_kernel.py", "lfd/metrics/_spectral.py", "lfd/align/_mixture.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
 FLOW_PY = "lfd/align/dtan/_flow_kernel.py"
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
@@ -171,6 +171,18 @@ MUTANTS = [
     Mutant("euclidean-midrange", "lfd/align/euclidean.py", "barycenter=series.mean(axis=0)",
            "barycenter=0.5 * (series.min(axis=0) + series.max(axis=0))", ALIGN),
     # --- CPAB
+    # --- the paper's GMM fit, compiled (lfd/align/_mixture.py), against scikit-learn's fitted mixture
+    Mutant("bgmm-stick-breaking-shifted", MIXTURE,
+           "np.hstack((0, np.cumsum(digamma(b) - digamma_sum)[:-1]))",
+           "np.hstack((0, np.cumsum(digamma(b) - digamma_sum)[1:]))", ("tests/test_mixture_parity.py",)),
+    Mutant("bgmm-means-without-their-prior", MIXTURE,
+           "(self.mean_precision_prior * self.mean_prior + counts[:, np.newaxis] * xk)",
+           "(counts[:, np.newaxis] * xk)", ("tests/test_mixture_parity.py",)),
+    # --- synchrony's spectra on NumPy's FFT (lfd/metrics/_spectral.py), against scipy.signal
+    Mutant("hilbert-positive-half-not-doubled", SPECTRAL, "spectrum[..., 1:positive] = half[..., 1:positive] * 2.0",
+           "spectrum[..., 1:positive] = half[..., 1:positive] * 1.0", ("tests/test_spectral.py",)),
+    Mutant("csd-segments-not-detrended", SPECTRAL, "segment = segment - np.mean(segment, -1, keepdims=True)",
+           "segment = segment", ("tests/test_spectral.py",)),
     Mutant("cpab-offset-gradient-sign", CPAB_PY, "d_offset = rest * _expm1_ratio(z)", "d_offset = -rest * _expm1_ratio(z)",
            CPAB),
     Mutant("cpab-crossing-gradient-sign", CPAB_PY, "return origin * ib + (gap / v) ** 2 * ratio, ib",
