@@ -84,3 +84,20 @@ def test_a_broken_section_fails_in_strict_mode_and_is_shown_to_a_user(tmp_path, 
     text = write_report(tmp_path, out=tmp_path / "user").read_text()
     assert "(this section could not be built: KeyError: 'ratio_dtw')" in text
     assert "## Runs" in text and "SS/GMR" in text
+
+
+def test_an_experiment_claimed_by_two_section_modules_is_refused_naming_both():
+    from lfd.report.sections import _gather
+
+    with pytest.raises(ValueError, match=r"^experiment 't2' has two report sections: lfd.a and lfd.b$"):
+        _gather([("lfd.a", {"t2": ("T2", None)}), ("lfd.b", {"t2": ("T2 again", None)})])
+
+
+def test_sections_come_in_the_papers_order_then_the_others_in_module_order():
+    from lfd.report.paper import PAPER_EXPERIMENTS
+    from lfd.report.sections import _gather
+
+    first, second = PAPER_EXPERIMENTS[0], PAPER_EXPERIMENTS[1]
+    gathered = _gather([("lfd.a", {"zeta": 1, second: 2}), ("lfd.b", {"alpha": 3, first: 4})])
+    assert list(gathered) == [first, second, "zeta", "alpha"]
+    assert list(SECTIONS)[: len(PAPER_EXPERIMENTS)] == [name for name in PAPER_EXPERIMENTS if name in SECTIONS]

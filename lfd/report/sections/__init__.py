@@ -18,13 +18,13 @@ from lfd.report.paper import PAPER_EXPERIMENTS
 __all__ = ["SECTIONS"]
 
 
-def _gather() -> dict[str, tuple]:
-    """Every module's ``SECTIONS``, in report order; an experiment claimed by two modules is refused."""
+def _gather(modules) -> dict[str, tuple]:
+    """The ``SECTIONS`` of ``modules`` ((module name, its SECTIONS) pairs, by module name) in report order; an
+    experiment claimed by two modules is refused."""
     found: dict[str, tuple] = {}
     owner: dict[str, str] = {}
-    for module in pkgutil.iter_modules(__path__):
-        name = f"{__name__}.{module.name}"
-        for experiment, section in importlib.import_module(name).SECTIONS.items():
+    for name, sections in modules:
+        for experiment, section in sections.items():
             if experiment in found:
                 raise ValueError(f"experiment {experiment!r} has two report sections: {owner[experiment]} and {name}")
             found[experiment], owner[experiment] = section, name
@@ -32,5 +32,11 @@ def _gather() -> dict[str, tuple]:
     return dict(sorted(found.items(), key=lambda item: order.get(item[0], len(order))))
 
 
+def _modules():
+    for module in pkgutil.iter_modules(__path__):
+        name = f"{__name__}.{module.name}"
+        yield name, importlib.import_module(name).SECTIONS
+
+
 #: experiment -> (heading, render), in the order the report shows them.
-SECTIONS = _gather()
+SECTIONS = _gather(_modules())
