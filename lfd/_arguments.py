@@ -72,9 +72,7 @@ def positive(argument: str, value: Any) -> float:
     """
     if not _is_number(value):
         raise ArgumentError(argument, value, f"must be a number > 0, not {_kind(value)}")
-    if not math.isfinite(value):
-        raise ArgumentError(argument, value, "must be a finite number")
-    if not value > 0:
+    if not finite(argument, value) > 0.0:
         raise ArgumentError(argument, value, "must be > 0")
     return float(value)
 
