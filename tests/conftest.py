@@ -33,7 +33,7 @@ SLOW_FILES = [
     "test_reliability_cli.py", "test_exit_codes.py", "test_lerobot.py", "test_notebook.py",
     "test_online_environment.py", "test_pipeline_sweep.py", "test_cold_start.py", "test_resume_refusals.py",
     "test_pipeline.py", "test_reliability_ray.py", "test_conf.py", "test_sections_render.py", "test_rosbag.py",
-    "test_readme.py", "test_dtan.py",
+    "test_readme.py", "test_dtan.py", "test_reproduce_script.py",
 ]
 
 
