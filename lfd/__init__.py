@@ -8,7 +8,9 @@ people use (:mod:`lfd.datasets`).
 import os as _os
 import sys as _sys
 
-if _os.path.basename((getattr(_sys, "argv", None) or [""])[0]) == "lfd":  # the command, not a library import
+# the command, not a library import, nor one of its sweep's workers (multiprocessing gives them the parent's argv; they
+# inherit LFD_MAIN_PID, and their parent stops them with a SIGTERM once the sweep is done)
+if _os.path.basename((getattr(_sys, "argv", None) or [""])[0]) == "lfd" and "LFD_MAIN_PID" not in _os.environ:
     import lfd._command_signals  # noqa: F401 - first: a signal while lfd loads gets the command's line and code
 
 __version__ = "0.1.0"
