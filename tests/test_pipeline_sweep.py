@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -19,9 +20,11 @@ def test_tiny_joblib_sweep_runs_and_reports(tmp_path, capsys):
         "resample=ss", "resample.delta=0.01", "align=euclidean,gmr", "align.n_points=60", "runner.threads=1",
         "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={sweep}",
     ]
-    done = subprocess.run([sys.executable, "-c", "from lfd.cli import main; main()", *arguments], cwd=tmp_path,
-                          capture_output=True, text=True, timeout=600, env=dict(os.environ))
+    command = Path(sys.executable).with_name("lfd")  # the installed command, as a user runs it
+    done = subprocess.run([str(command), *arguments], cwd=tmp_path, capture_output=True, text=True, timeout=600,
+                          env=dict(os.environ))
     assert done.returncode == 0, done.stderr[-3000:]
+    assert "interrupted" not in done.stderr  # the sweep's workers, stopped at its end, are not the command
     for job in ("0", "1"):
         assert (sweep / job / ".hydra" / "config.yaml").exists()
         table = pd.read_csv(sweep / job / "metrics.csv", keep_default_na=False)
