@@ -22,6 +22,7 @@ traceback unless ``LFD_DEBUG=1``, and exit with one of these codes:
 
 from __future__ import annotations
 
+import copy
 import difflib
 import hashlib
 import os
@@ -114,6 +115,11 @@ class _Session:
 
 
 _SESSION = _Session()
+
+#: The configs of the jobs of the sweep that this process last checked (:func:`_check_jobs`), as the launcher
+#: composes them (``ConfigLoader.load_sweep_config``): overrides (a tuple) -> config. A launcher that runs the jobs
+#: in this process's pool may hand them on instead of composing each job again (scripts/reproduce.py does).
+SWEEP_CONFIGS: dict = {}
 
 
 def _is_resume(override: str) -> bool:
@@ -233,15 +239,17 @@ def _check_jobs(config, jobs: list[list[str]] | None, folder: Path, resume: bool
     """Before any job runs: refuse a sweep whose ``jobs`` (:func:`lfd.report.runs.sweep_jobs` of ``config``) differ
     from the sweep it resumes, or any job whose config is bad (an override Hydra cannot apply, a value every group
     would fail with), or a job folder of another configuration."""
-    from hydra import compose
-    from omegaconf import OmegaConf
+    from hydra.core.global_hydra import GlobalHydra
+    from omegaconf import OmegaConf, open_dict
 
     from lfd.pipeline.instantiate import check_runner
     from lfd.pipeline.runner import read_state
     from lfd.report.runs import sweep_jobs
 
+    SWEEP_CONFIGS.clear()
     if jobs is None:  # another sweeper: its jobs are its own
         return
+    loader = GlobalHydra.instance().config_loader()
     record = folder / "multirun.yaml"
     if resume and record.is_file():
         try:
@@ -258,11 +266,15 @@ def _check_jobs(config, jobs: list[list[str]] | None, folder: Path, resume: bool
     numbered = str(OmegaConf.to_container(config.hydra.sweep, resolve=False).get("subdir")) == "${hydra.job.num}"
     for number, job in enumerate(jobs):
         where = f"job {number} ({' '.join(_what(job)) or 'no overrides'})"
-        try:
-            task = compose(config_name="config", overrides=list(job))
+        try:  # as the launcher composes the job (hydra_joblib_launcher's execute_job), so the config can be reused
+            composed = loader.load_sweep_config(master_config=config, sweep_overrides=list(job))
         except Exception as error:  # noqa: BLE001 - Hydra's refusal of an override, told as one line
             lines = _explain_overrides(list(job)) or [_first_line(str(error))]
             _refuse(f"{where}: {lines[0]}; nothing was run")
+        SWEEP_CONFIGS[tuple(job)] = composed
+        task = copy.deepcopy(composed)  # the task's config: without the hydra node, as Hydra's run_job hands it
+        with open_dict(task):
+            del task["hydra"]
         try:
             check_runner(task.get("runner"))
             _check_stages(task)

@@ -23,6 +23,11 @@ __all__ = [
 
 TIME_COLOR, ARC_COLOR = "tab:blue", "tab:green"  # the paper's Fig. 5 colours
 
+#: The overlay figure's layout: a cell's side, the suptitle's, the legend's and the margins' room, in inches; the
+#: part of a cell's side that its drawing takes, and of its height that its name takes.
+CELL_IN, SUPTITLE_IN, LEGEND_IN, MARGIN_IN = 2.4, 0.4, 0.5, 0.05
+CELL_DRAWN, CELL_TITLE = 0.82, 0.08
+
 
 def _pyplot():
     import matplotlib
@@ -47,6 +52,10 @@ def _thin(curve: np.ndarray, max_points: int = 300) -> np.ndarray:
 def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: str | None = None, max_groups: int = 30):
     """Each group's recordings (grey) with its barycenter (red) and the true path where known (dashed), in x-y.
 
+    The groups are small multiples, six a row, each scaled into its own cell (equal x and y scale within a cell, so
+    a shape keeps its proportions; cells do not share a scale) and named above it. They are drawn in one axes: 30
+    separate axes cost most of a run's time outside the method.
+
     Parameters
     ----------
     groups : mapping of group name -> arrays
@@ -58,38 +67,50 @@ def barycenter_overlays(groups: Mapping[str, Mapping[str, np.ndarray]], title: s
         Draw at most this many groups.
     """
     plt = _pyplot()
+    from matplotlib.collections import LineCollection
+
     names = list(groups)[:max_groups]
     columns = min(6, max(1, len(names)))
     rows = max(1, math.ceil(len(names) / columns))
-    figure, axes = plt.subplots(rows, columns, figsize=(2.4 * columns, 2.4 * rows), squeeze=False)
-    for axis in axes.ravel()[len(names) :]:
-        axis.axis("off")
-    for axis, name in zip(axes.ravel(), names, strict=False):
+    legend = bool(names) and "barycenters" in groups[names[0]]
+    top, bottom = SUPTITLE_IN if title else MARGIN_IN, LEGEND_IN if legend else MARGIN_IN
+    width, height = CELL_IN * columns, CELL_IN * rows + top + bottom
+    figure = plt.figure(figsize=(width, height))
+    axis = figure.add_axes((0, bottom / height, 1, CELL_IN * rows / height))
+    axis.set_axis_off()
+    axis.set_xlim(0, columns)
+    axis.set_ylim(-rows, 0)
+    layers: dict[tuple, list[np.ndarray]] = {}  # (colour, width, style, label) -> the segments of every cell
+    frames = []
+    for cell, name in enumerate(names):
         arrays = groups[name]
-        for demo in _split(np.asarray(arrays["raw_x"]), np.asarray(arrays["raw_offsets"])):
-            demo = _thin(demo)
-            axis.plot(demo[:, 0], demo[:, 1], color="0.6", linewidth=0.7)
+        row, column = divmod(cell, columns)
+        curves = [("0.6", 0.7, "solid", None, _thin(demo)[:, :2])
+                  for demo in _split(np.asarray(arrays["raw_x"]), np.asarray(arrays["raw_offsets"]))]
         if "truth" in arrays:
-            truth = np.asarray(arrays["truth"])
-            axis.plot(truth[:, 0], truth[:, 1], "k--", linewidth=1.0, label="true path")
+            curves.append(("k", 1.0, "dashed", "true path", np.asarray(arrays["truth"])[:, :2]))
         if "barycenter" in arrays:
-            barycenter = np.asarray(arrays["barycenter"])
-            axis.plot(barycenter[:, 0], barycenter[:, 1], color="tab:red", linewidth=1.5, label="barycenter")
+            curves.append(("tab:red", 1.5, "solid", "barycenter", np.asarray(arrays["barycenter"])[:, :2]))
         for index, (label, barycenter) in enumerate(dict(arrays.get("barycenters", {})).items()):
-            barycenter = np.asarray(barycenter)
-            axis.plot(barycenter[:, 0], barycenter[:, 1], color=f"C{index}", linewidth=1.0, label=label)
-        axis.set_title(str(name), fontsize=8)
-        axis.set_aspect("equal", adjustable="datalim")
-        axis.set_xticks([])  # shapes, not values; tick labels of 30 panels cost seconds of text layout
-        axis.set_yticks([])
+            curves.append((f"C{index}", 1.0, "solid", label, np.asarray(barycenter)[:, :2]))
+        points = np.concatenate([curve[-1] for curve in curves])
+        low, high = points.min(axis=0), points.max(axis=0)
+        scale = CELL_DRAWN / max(float((high - low).max()), 1e-12)
+        centre = np.array([column + 0.5, -row - 0.5 - 0.5 * CELL_TITLE])
+        for colour, line_width, style, label, curve in curves:
+            layers.setdefault((colour, line_width, style, label), []).append((curve - (low + high) / 2) * scale + centre)
+        axis.text(column + 0.5, -row - 0.02, str(name), fontsize=8, ha="center", va="top")
+        frames.append([(column + 0.02, -row - 0.98), (column + 0.98, -row - 0.98), (column + 0.98, -row - 0.02),
+                       (column + 0.02, -row - 0.02), (column + 0.02, -row - 0.98)])
+    axis.add_collection(LineCollection(frames, colors="0.85", linewidths=0.6))
+    for (colour, line_width, style, label), segments in layers.items():
+        axis.add_collection(LineCollection(segments, colors=colour, linewidths=line_width, linestyles=style,
+                                           label=label if label is not None else "_nolegend_"))
     if title:
-        figure.suptitle(title)
-    if names and "barycenters" in groups[names[0]]:  # one entry per method, below the panels, readable at any size
-        handles, labels = axes.ravel()[0].get_legend_handles_labels()
-        figure.tight_layout(rect=(0, 0.9 / (2.4 * rows + 0.9), 1, 1))
+        figure.suptitle(title, y=1 - 0.5 * SUPTITLE_IN / height, va="center")
+    if legend:  # one entry per method, below the panels, readable at any size
+        handles, labels = axis.get_legend_handles_labels()
         figure.legend(handles, labels, loc="lower center", ncol=min(len(labels), 7), fontsize=9, frameon=False)
-    else:
-        figure.tight_layout()
     return figure
 
 

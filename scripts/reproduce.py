@@ -116,11 +116,36 @@ class _Planner:
 
     def _keep(self, tasks) -> list:
         from hydra.core.utils import JobReturn, JobStatus
+        from hydra.types import HydraContext
+
+        from lfd.cli import SWEEP_CONFIGS
 
         tasks = list(tasks)
-        for task in tasks:
-            self.queue.put(self.folder, task)
+        for function, args, kwargs in tasks:  # execute_job(idx, overrides, hydra_context, config, ...)
+            composed = SWEEP_CONFIGS.get(tuple(args[1]))
+            if composed is not None:  # lfd -m's checks composed this job already: the worker reuses it
+                context = args[2]
+                loader = _Composed(context.config_loader, composed)
+                args = (*args[:2], HydraContext(config_loader=loader, callbacks=context.callbacks), *args[3:])
+            self.queue.put(self.folder, (function, args, kwargs))
         return [JobReturn(status=JobStatus.COMPLETED) for _ in tasks]
+
+
+class _Composed:
+    """A job's config loader that hands over the config ``lfd -m``'s checks composed for that job in the main
+    process (:data:`lfd.cli.SWEEP_CONFIGS`, composed as the launcher would), instead of composing it once more in
+    the worker (0.3 s of CPU a job). Anything else goes to the launcher's loader."""
+
+    def __init__(self, loader, composed) -> None:
+        self.loader, self.composed = loader, composed
+
+    def load_sweep_config(self, master_config, sweep_overrides):
+        return self.composed
+
+    def __getattr__(self, name: str):
+        if name in ("loader", "composed"):  # not set yet (while unpickling)
+            raise AttributeError(name)
+        return getattr(self.loader, name)
 
 
 class _Queue:
@@ -180,7 +205,7 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     """
     import threading
 
-    from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+    from hydra.plugins.sweeper import Sweeper
     from hydra_plugins.hydra_joblib_launcher import _core
     from joblib import Parallel
 
@@ -212,8 +237,10 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     folders: dict[str, str] = {}
     _core.Parallel = planner
     # lfd -m composes every job and builds its stages before any runs (lfd.cli.RunGuard); the sweeper's own check
-    # composes each job once more in this process, on the path of every job's start (0.3 s of CPU a job)
-    BasicSweeper.validate_batch_is_legal = lambda self, batch: None
+    # composes each job once more in this process, on the path of every job's start (0.15 s of CPU a job). On the
+    # base class: Hydra's plugin scan executes the module of the BasicSweeper again, so that class is a new one
+    original_check = Sweeper.validate_batch_is_legal
+    Sweeper.validate_batch_is_legal = lambda self, batch: None
     composing = time.process_time()
     try:
         for experiment in sorted(experiments, key=lambda name: -_longest_job(name)):  # the long jobs queued first
@@ -227,7 +254,7 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
                     folders[folder] = experiment
     finally:
         _core.Parallel = Parallel
-        del BasicSweeper.validate_batch_is_legal  # the Sweeper's method again
+        Sweeper.validate_batch_is_legal = original_check
         composing = time.process_time() - composing  # this process's CPU (the pool thread's share is small)
         queue.close()
         pool.join()
