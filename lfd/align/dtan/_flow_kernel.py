@@ -98,8 +98,12 @@ def _cells(affine, knots, time):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True)
 def flow_forward(affine, x, knots, time):  # pragma: no cover - compiled
-    """``_Flow.forward`` on float64 arrays: ``affine`` (n_warps, n_cells, 2), ``x`` (n_warps, n_points), ``knots``
-    (n_cells + 1,) as torch's ``linspace`` gives them. Returns the end points and what the backward pass keeps."""
+    """``_Flow.forward``: ``affine`` (n_warps, n_cells, 2) and ``x`` (n_warps, n_points), float32 or float64, are
+    computed on in float64 (the conversion is exact), ``knots`` (n_cells + 1,) as torch's float64 ``linspace`` gives
+    them. Returns the end points in the dtype of ``x`` (rounded as torch's ``.to`` rounds), then the float64
+    ``affine``, ``x`` and end points and what else the backward pass keeps."""
+    affine, points_dtype_end = affine.astype(np.float64), np.empty(x.shape, dtype=x.dtype)
+    x = x.astype(np.float64)
     n_warps, n_cells = affine.shape[0], affine.shape[1]
     n_points = x.shape[1]
     _, _, crossable_right, crossable_left, prefix_right, prefix_left = _cells(affine, knots, time)
@@ -163,22 +167,27 @@ def flow_forward(affine, x, knots, time):  # pragma: no cover - compiled
             free[w, p] = moved and left_over >= 0.0
             edge[w, p], v[w, p], v_edge[w, p] = knot, velocity, velocity_edge
             start[w, p], rest[w, p], end[w, p] = origin, remaining, value
-    return (end, first, final, forward, free, inside, edge, v, v_edge, start, rest, crossable_right,
-            crossable_left)
+            points_dtype_end[w, p] = value
+    return (points_dtype_end, affine, x, end, first, final, forward, free, inside, edge, v, v_edge, start, rest,
+            crossable_right, crossable_left)
 
 
 @numba.njit(cache=True, nogil=True)
 def flow_backward_points(grad, affine, x, first, final, forward, free, inside, edge, v, v_edge, start, rest, end,
                          time):  # pragma: no cover - compiled
-    """The per-point terms of ``_Flow.backward``: the gradient of the cell fields from the final cells and the start
-    cells (two scatter-adds in the points' order), the weights of the cells crossed rightward and leftward (for the
-    tensor ``einsum``), and the gradient of the points."""
+    """The per-point terms of ``_Flow.backward`` (``grad`` float32 or float64, computed on in float64): the gradient
+    of the cell fields from the final cells and the start cells (two scatter-adds in the points' order), the weights
+    of the cells crossed rightward and leftward and which cells each point crossed whole (``between``
+    (n_warps, n_points, n_cells), 1.0 or 0.0, for the tensor ``einsum``), and the gradient of the points in the
+    dtype of ``grad``."""
     n_warps, n_cells = affine.shape[0], affine.shape[1]
     n_points = x.shape[1]
     grad_affine = np.zeros((n_warps, n_cells, 2))
     weight_right = np.empty((n_warps, n_points))
     weight_left = np.empty((n_warps, n_points))
-    grad_points = np.empty((n_warps, n_points))
+    grad_points = np.empty((n_warps, n_points), dtype=grad.dtype)
+    between = np.zeros((n_warps, n_points, n_cells))
+    grad = grad.astype(np.float64)
     for w in range(n_warps):
         for p in range(n_points):
             g = grad[w, p] if inside[w, p] else 0.0
@@ -205,14 +214,16 @@ def flow_backward_points(grad, affine, x, first, final, forward, free, inside, e
             weight_right[w, p] = weight if forward[w, p] else 0.0
             weight_left[w, p] = 0.0 if forward[w, p] else weight
             grad_points[w, p] = g * math.exp(time * a) if k == c else weight / safe_v
-    return grad_affine, weight_right, weight_left, grad_points
+            for cell in range(min(c, k) + 1, max(c, k)):
+                between[w, p, cell] = 1.0
+    return grad_affine, weight_right, weight_left, grad_points, between
 
 
 @numba.njit(cache=True, nogil=True)
-def flow_backward_cells(grad_affine, w_right, w_left, affine, knots, crossable_right, crossable_left,
-                        h):  # pragma: no cover - compiled
+def flow_backward_cells(grad_affine, w_right, w_left, affine, knots, crossable_right, crossable_left, h,
+                        like):  # pragma: no cover - compiled
     """Add the terms of the cells crossed whole (weights ``w_right``, ``w_left`` per warp and cell) to
-    ``grad_affine`` in place."""
+    ``grad_affine`` in place; returns it in the dtype of the array ``like``."""
     n_warps, n_cells = affine.shape[0], affine.shape[1]
     for w in range(n_warps):
         for c in range(n_cells):
@@ -224,4 +235,4 @@ def flow_backward_cells(grad_affine, w_right, w_left, affine, knots, crossable_r
             ia_l, ib_l = _travel_derivatives(knots[c + 1], -h, high if left else 1.0, low if left else 1.0, slope)
             grad_affine[w, c, 0] += w_right[w, c] * ia_r + w_left[w, c] * ia_l
             grad_affine[w, c, 1] += w_right[w, c] * ib_r + w_left[w, c] * ib_l
-    return grad_affine
+    return grad_affine.astype(like.dtype)

@@ -23,6 +23,8 @@ Velocity Fields", IEEE TPAMI 39(12), 2017.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import torch
 from torch.autograd.function import once_differentiable
@@ -219,19 +221,21 @@ class _Flow(torch.autograd.Function):
     def forward(
         ctx, affine: torch.Tensor, points: torch.Tensor, n_cells: int, time: float, compiled: bool = False
     ) -> torch.Tensor:
-        dtype = points.dtype
-        affine = affine.detach().double()
-        x = points.detach().double()
         ctx.compiled = compiled
         if compiled:
             from lfd.align.dtan._flow_kernel import flow_forward
 
-            knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype)
+            # the kernel takes the tensors as they are and computes in float64, as the tensor code below does
+            knots = _knots(n_cells)
             ctx.n_cells, ctx.time = n_cells, time
-            arrays = [affine.contiguous().numpy(), x.contiguous().numpy(), knots.numpy()]
-            end, *kept = flow_forward(*arrays, time)
-            ctx.kept = (*arrays, *kept, end)
-            return torch.from_numpy(end).to(dtype)
+            end, affine, x, *kept = flow_forward(
+                affine.detach().contiguous().numpy(), points.detach().contiguous().numpy(), knots, time
+            )
+            ctx.kept = (affine, x, knots, *kept)
+            return torch.from_numpy(end)
+        dtype = points.dtype
+        affine = affine.detach().double()
+        x = points.detach().double()
         n_warps = affine.shape[0]
         slopes, offsets = affine[..., 0], affine[..., 1]
         knots = torch.linspace(0.0, 1.0, n_cells + 1, dtype=x.dtype, device=x.device)
@@ -345,24 +349,26 @@ class _Flow(torch.autograd.Function):
         the tensor code's ``einsum``, on the same tensors."""
         from lfd.align.dtan._flow_kernel import flow_backward_cells, flow_backward_points
 
-        (affine, x, knots, first, final, forward, free, inside, edge, v, v_edge, start, rest, crossable_right,
-         crossable_left, end) = ctx.kept
-        n_cells = ctx.n_cells
-        grad_affine, weight_right, weight_left, grad_points = flow_backward_points(
-            grad.detach().double().contiguous().numpy(), affine, x, first, final, forward, free, inside, edge, v,
-            v_edge, start, rest, end, ctx.time,
+        (affine, x, knots, end, first, final, forward, free, inside, edge, v, v_edge, start, rest, crossable_right,
+         crossable_left) = ctx.kept
+        grad = grad.detach().contiguous().numpy()
+        grad_affine, weight_right, weight_left, grad_points, between = flow_backward_points(
+            grad, affine, x, first, final, forward, free, inside, edge, v, v_edge, start, rest, end, ctx.time
         )
-        first, final = torch.from_numpy(first), torch.from_numpy(final)
-        cell_index = torch.arange(n_cells)
-        between = (
-            (cell_index > torch.minimum(first, final)[..., None]) & (cell_index < torch.maximum(first, final)[..., None])
-        ).double()
+        between = torch.from_numpy(between)
         w_right = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_right), between)
         w_left = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_left), between)
-        flow_backward_cells(grad_affine, w_right.numpy(), w_left.numpy(), affine, knots, crossable_right,
-                            crossable_left, 1.0 / n_cells)
-        points = torch.from_numpy(grad_points).to(grad.dtype) if ctx.needs_input_grad[1] else None
-        return torch.from_numpy(grad_affine).to(grad.dtype), points, None, None, None
+        grad_affine = flow_backward_cells(grad_affine, w_right.numpy(), w_left.numpy(), affine, knots,
+                                          crossable_right, crossable_left, 1.0 / ctx.n_cells, grad)
+        points = torch.from_numpy(grad_points) if ctx.needs_input_grad[1] else None
+        return torch.from_numpy(grad_affine), points, None, None, None
+
+
+@functools.cache
+def _knots(n_cells: int) -> np.ndarray:
+    """The knots of ``n_cells`` cells, ``linspace(0, 1, n_cells + 1)`` as torch gives them in float64 (for the
+    compiled kernels, which only read them)."""
+    return torch.linspace(0.0, 1.0, n_cells + 1, dtype=torch.float64).numpy()
 
 
 def _travel_derivatives(

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import torch
 from torch import nn
+from torch.autograd.function import once_differentiable
 
 from lfd.align.dtan.cpab import CPA1D, resample
 
-__all__ = ["CONV_BLOCKS", "DTANNet", "LocalizationNet", "receptive_field"]
+__all__ = ["CONV_BLOCKS", "DTANNet", "LocalizationNet", "MaxPool", "receptive_field"]
 
 # (out_channels, conv kernel, pool kernel, pool stride) of each block: the original DTAN's kernels and pooling, with
 # 32 channels instead of 128/64/64 so that a group of demonstrations trains in seconds on a CPU.
@@ -37,6 +38,41 @@ def receptive_field() -> int:
     while _output_length(n_samples) < 1:
         n_samples += 1
     return n_samples
+
+
+class _MaxPool(torch.autograd.Function):
+    """``max_pool1d(signals, kernel, stride)`` by the compiled CPU kernels of :mod:`lfd.align.dtan._pool_kernel`."""
+
+    @staticmethod
+    def forward(ctx, signals: torch.Tensor, kernel: int, stride: int) -> torch.Tensor:
+        from lfd.align.dtan._pool_kernel import max_pool_forward
+
+        maxima, indices = max_pool_forward(signals.detach().contiguous().numpy(), kernel, stride)
+        ctx.indices, ctx.n_samples = indices, signals.shape[-1]
+        return torch.from_numpy(maxima)
+
+    @staticmethod
+    @once_differentiable
+    def backward(ctx, grad: torch.Tensor):
+        from lfd.align.dtan._pool_kernel import max_pool_backward
+
+        return torch.from_numpy(max_pool_backward(grad.contiguous().numpy(), ctx.indices, ctx.n_samples)), None, None
+
+
+class MaxPool(nn.MaxPool1d):
+    """``nn.MaxPool1d(kernel, stride)``, on the CPU by a compiled kernel: the same values and gradients bit for bit
+    (the first maximum of a window takes its gradient, as in torch), without the 2-D pooling that torch runs for an
+    input that needs a gradient. Other devices use torch's pooling."""
+
+    def __init__(self, kernel: int, stride: int) -> None:
+        super().__init__(kernel, stride)
+
+    def forward(self, signals: torch.Tensor) -> torch.Tensor:
+        """``signals`` (n_signals, n_channels, n_samples) -> (n_signals, n_channels, (n_samples - kernel) // stride
+        + 1)."""
+        if signals.device.type != "cpu":
+            return super().forward(signals)
+        return _MaxPool.apply(signals, self.kernel_size, self.stride)
 
 
 class LocalizationNet(nn.Module):
@@ -62,7 +98,7 @@ class LocalizationNet(nn.Module):
         layers: list[nn.Module] = []
         channels = n_channels
         for out_channels, kernel, pool, stride in CONV_BLOCKS:
-            layers += [nn.Conv1d(channels, out_channels, kernel), nn.MaxPool1d(pool, stride), nn.ReLU()]
+            layers += [nn.Conv1d(channels, out_channels, kernel), MaxPool(pool, stride), nn.ReLU()]
             channels = out_channels
         self.features = nn.Sequential(*layers, nn.Flatten())
         self.head = nn.Sequential(

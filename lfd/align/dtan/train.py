@@ -29,18 +29,21 @@ LOSSES = ("variance", "mse_input")
 
 
 class _FusedAdam:
-    """``torch.optim.Adam(params, lr, fused=True)`` with its defaults, through torch's functional ``adam``.
+    """``torch.optim.Adam(params, lr, fused=True)`` with its defaults, through torch's fused kernel.
 
-    The same kernel and the same state (a float32 step on the parameter's device, zero moments), so the same bits
-    (tested against the class). The class itself imports ``torch._dynamo`` (about 850 modules, 1.3 s of CPU) on its
-    first ``add_param_group``, ``zero_grad`` and ``step`` in every process, which made DTAN the one method whose
-    first call cost far more than its warm call; the functional path does not.
+    The same kernel, called as ``torch.optim.adam``'s fused path calls it, on the same state (zero moments, a float32
+    step count on the parameter's device), so the same bits (tested against the class). The class itself imports
+    ``torch._dynamo`` (about 850 modules, 1.3 s of CPU) on its first ``add_param_group``, ``zero_grad`` and ``step``
+    in every process, which made DTAN the one method whose first call cost far more than its warm call. The
+    functional path groups the tensors and adds 1 to each parameter's step tensor apart (a dozen small operations a
+    step); here the parameters that have taken as many steps share one step tensor, made with its new count.
     """
 
     def __init__(self, params: list[torch.nn.Parameter], lr: float) -> None:
         self.params = [p for p in params if p.requires_grad]
         self.lr = lr
-        self.state: dict[int, tuple[torch.Tensor, torch.Tensor, torch.Tensor]] = {}
+        # per parameter: steps taken, first and second moments
+        self.state: dict[int, tuple[int, torch.Tensor, torch.Tensor]] = {}
 
     def zero_grad(self) -> None:
         for p in self.params:
@@ -48,18 +51,21 @@ class _FusedAdam:
 
     @torch.no_grad()
     def step(self) -> None:
-        from torch.optim.adam import adam
-
-        live = [p for p in self.params if p.grad is not None]
-        for p in live:
-            if id(p) not in self.state:
-                zeros = torch.zeros((), dtype=torch.float32, device=p.device)
-                self.state[id(p)] = (zeros, torch.zeros_like(p), torch.zeros_like(p))
-        steps, first, second = zip(*(self.state[id(p)] for p in live)) if live else ((), (), ())
-        adam(
-            live, [p.grad for p in live], list(first), list(second), [], list(steps), fused=True,
-            amsgrad=False, beta1=0.9, beta2=0.999, lr=self.lr, weight_decay=0.0, eps=1e-8, maximize=False,
-        )
+        groups: dict[tuple[torch.device, torch.dtype, int], list[torch.nn.Parameter]] = {}
+        for p in self.params:
+            if p.grad is None:
+                continue
+            count, first, second = self.state.get(id(p)) or (0, torch.zeros_like(p), torch.zeros_like(p))
+            self.state[id(p)] = (count + 1, first, second)
+            groups.setdefault((p.device, p.dtype, count + 1), []).append(p)
+        for (device, _, count), live in groups.items():
+            # a float32 step count, as torch's (the count is exact in float32 below 2^24 steps)
+            steps = [torch.tensor(float(count), dtype=torch.float32, device=device)] * len(live)
+            torch._fused_adam_(
+                live, [p.grad for p in live], [self.state[id(p)][1] for p in live],
+                [self.state[id(p)][2] for p in live], [], steps, amsgrad=False, lr=self.lr, beta1=0.9,
+                beta2=0.999, weight_decay=0.0, eps=1e-8, maximize=False, grad_scale=None, found_inf=None,
+            )
 
 
 def resolve_device(device: str | torch.device) -> torch.device:
@@ -173,12 +179,16 @@ def train_dtan(
     target = resolve_device(device)
 
     deterministic = (torch.are_deterministic_algorithms_enabled(), torch.is_deterministic_algorithms_warn_only_enabled())
+    fill = torch._C._get_deterministic_fill_uninitialized_memory()
     threads = torch.get_num_threads()
     if target.type == "cpu":
         # Deterministic kernels, and one thread: the tensors are small, so threads only add overhead and contention.
         # torch's own switch, less its update of the inductor config: torch.use_deterministic_algorithms imports
-        # torch._inductor and torch._dynamo (1.3 s of CPU in every process), which lfd never uses
+        # torch._inductor and torch._dynamo (1.3 s of CPU in every process), which lfd never uses. Without filling
+        # every new tensor with NaN (the switch's default, a debugging aid: ~90 fills an epoch); no kernel here reads
+        # memory it has not written, so the values are the same.
         torch._C._set_deterministic_algorithms(True, warn_only=False)
+        torch._C._set_deterministic_fill_uninitialized_memory(False)
         torch.set_num_threads(1)
     # On the CPU the native convolutions beat oneDNN's on tensors this small (fixed per-call costs dominate).
     convolutions = torch.backends.mkldnn.flags(
@@ -216,6 +226,7 @@ def train_dtan(
                 warped = resample(original, positions64)
     finally:
         torch._C._set_deterministic_algorithms(deterministic[0], warn_only=deterministic[1])
+        torch._C._set_deterministic_fill_uninitialized_memory(fill)
         torch.set_num_threads(threads)
     return DTANTraining(
         aligned=warped.cpu().numpy().transpose(0, 2, 1).copy(),
