@@ -15,7 +15,7 @@ from torch.autograd.function import once_differentiable
 
 from lfd.align.dtan.cpab import CPA1D, resample
 
-__all__ = ["CONV_BLOCKS", "DTANNet", "LocalizationNet", "MaxPool", "receptive_field"]
+__all__ = ["CONV_BLOCKS", "DTANNet", "LocalizationNet", "pool_relu", "receptive_field"]
 
 # (out_channels, conv kernel, pool kernel, pool stride) of each block: the original DTAN's kernels and pooling, with
 # 32 channels instead of 128/64/64 so that a group of demonstrations trains in seconds on a CPU.
@@ -40,39 +40,45 @@ def receptive_field() -> int:
     return n_samples
 
 
-class _MaxPool(torch.autograd.Function):
-    """``max_pool1d(signals, kernel, stride)`` by the compiled CPU kernels of :mod:`lfd.align.dtan._pool_kernel`."""
+class _PoolReLU(torch.autograd.Function):
+    """``relu(max_pool1d(signals, kernel, stride))`` by the compiled CPU kernels of :mod:`lfd.align.dtan._pool_kernel`:
+    the same values and gradients as torch's two operations, bit for bit."""
 
     @staticmethod
     def forward(ctx, signals: torch.Tensor, kernel: int, stride: int) -> torch.Tensor:
-        from lfd.align.dtan._pool_kernel import max_pool_forward
+        from lfd.align.dtan._pool_kernel import pool_relu_forward
 
-        maxima, indices = max_pool_forward(signals.detach().contiguous().numpy(), kernel, stride)
+        out, indices = pool_relu_forward(signals.detach().contiguous().numpy(), kernel, stride)
+        out = torch.from_numpy(out)
+        ctx.save_for_backward(out)
         ctx.indices, ctx.n_samples = indices, signals.shape[-1]
-        return torch.from_numpy(maxima)
+        return out
 
     @staticmethod
     @once_differentiable
     def backward(ctx, grad: torch.Tensor):
-        from lfd.align.dtan._pool_kernel import max_pool_backward
+        from lfd.align.dtan._pool_kernel import pool_relu_backward
 
-        return torch.from_numpy(max_pool_backward(grad.contiguous().numpy(), ctx.indices, ctx.n_samples)), None, None
+        (out,) = ctx.saved_tensors
+        grad = pool_relu_backward(grad.contiguous().numpy(), out.numpy(), ctx.indices, ctx.n_samples)
+        return torch.from_numpy(grad), None, None
 
 
-class MaxPool(nn.MaxPool1d):
-    """``nn.MaxPool1d(kernel, stride)``, on the CPU by a compiled kernel: the same values and gradients bit for bit
-    (the first maximum of a window takes its gradient, as in torch), without the 2-D pooling that torch runs for an
-    input that needs a gradient. Other devices use torch's pooling."""
+def pool_relu(signals: torch.Tensor, kernel: int, stride: int) -> torch.Tensor:
+    """``relu(max_pool1d(signals, kernel, stride))``, on the CPU in one compiled pass each way (the first maximum of
+    a window takes its gradient, as in torch), elsewhere by torch.
 
-    def __init__(self, kernel: int, stride: int) -> None:
-        super().__init__(kernel, stride)
+    Parameters
+    ----------
+    signals : tensor, shape (n_signals, n_channels, n_samples)
 
-    def forward(self, signals: torch.Tensor) -> torch.Tensor:
-        """``signals`` (n_signals, n_channels, n_samples) -> (n_signals, n_channels, (n_samples - kernel) // stride
-        + 1)."""
-        if signals.device.type != "cpu":
-            return super().forward(signals)
-        return _MaxPool.apply(signals, self.kernel_size, self.stride)
+    Returns
+    -------
+    tensor, shape (n_signals, n_channels, (n_samples - kernel) // stride + 1)
+    """
+    if signals.device.type != "cpu":
+        return torch.relu(nn.functional.max_pool1d(signals, kernel, stride))
+    return _PoolReLU.apply(signals, kernel, stride)
 
 
 class LocalizationNet(nn.Module):
@@ -98,7 +104,7 @@ class LocalizationNet(nn.Module):
         layers: list[nn.Module] = []
         channels = n_channels
         for out_channels, kernel, pool, stride in CONV_BLOCKS:
-            layers += [nn.Conv1d(channels, out_channels, kernel), MaxPool(pool, stride), nn.ReLU()]
+            layers += [nn.Conv1d(channels, out_channels, kernel), nn.MaxPool1d(pool, stride), nn.ReLU()]
             channels = out_channels
         self.features = nn.Sequential(*layers, nn.Flatten())
         self.head = nn.Sequential(
@@ -109,8 +115,16 @@ class LocalizationNet(nn.Module):
         nn.init.zeros_(last.bias)
 
     def forward(self, signals: torch.Tensor) -> torch.Tensor:
-        """``signals`` (n_signals, n_channels, n_samples) -> ``theta`` (n_signals, theta_dim)."""
-        return self.head(self.features(signals))
+        """``signals`` (n_signals, n_channels, n_samples) -> ``theta`` (n_signals, theta_dim).
+
+        ``features`` runs block by block: each convolution, then its pooling and ReLU as one :func:`pool_relu`
+        (the same values and gradients as the two modules).
+        """
+        features = signals
+        for block in range(len(CONV_BLOCKS)):
+            conv, pool = self.features[3 * block], self.features[3 * block + 1]
+            features = pool_relu(conv(features), pool.kernel_size, pool.stride)
+        return self.head(self.features[-1](features))
 
 
 class DTANNet(nn.Module):
