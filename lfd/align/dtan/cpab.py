@@ -397,7 +397,7 @@ def _expm1_ratio_derivative(z: torch.Tensor) -> torch.Tensor:
     )
 
 
-def resample(signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
+def resample(signals: torch.Tensor, positions: torch.Tensor, compiled: bool | None = None) -> torch.Tensor:
     """Read a batch of multichannel signals at warped positions, by linear interpolation.
 
     Parameters
@@ -406,12 +406,21 @@ def resample(signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
         Samples on the uniform grid ``linspace(0, 1, n_samples)``.
     positions : tensor, shape (n_warps, n_points)
         Where to read each signal, in [0, 1] (values outside are clamped to the ends).
+    compiled : bool, optional
+        Run the compiled CPU kernels (:mod:`lfd.align.dtan._resample_kernel`, the same operations) instead of the
+        tensor code; None: compiled on the CPU where ``signals`` need no gradient and share the positions' dtype.
 
     Returns
     -------
     tensor, shape (n_warps, n_channels, n_points)
-        ``out[i, :, k] = signals[i](positions[i, k])``; differentiable in both inputs.
+        ``out[i, :, k] = signals[i](positions[i, k])``; differentiable in both inputs (in the positions only, when
+        compiled).
     """
+    if compiled is None:
+        compiled = (signals.device.type == "cpu" and positions.device.type == "cpu" and not signals.requires_grad
+                    and signals.dtype == positions.dtype)
+    if compiled:
+        return _Resample.apply(signals, positions)
     n_samples = signals.shape[-1]
     scaled = torch.clamp(positions, 0.0, 1.0) * (n_samples - 1)
     below = torch.clamp(torch.floor(scaled), 0, n_samples - 2).long()
@@ -420,6 +429,36 @@ def resample(signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
     low = torch.gather(signals, 2, index)
     high = torch.gather(signals, 2, index + 1)
     return low + weight * (high - low)
+
+
+class _Resample(torch.autograd.Function):
+    """:func:`resample` by the compiled kernels, differentiable in the positions. The backward pass is torch's
+    chain rule through the tensor code: ``grad * (high - low)`` per channel, summed over the channels by the tensor
+    operation autograd uses (``sum_to``), then ``* (n_samples - 1)`` and zero where the positions were clamped."""
+
+    @staticmethod
+    def forward(ctx, signals: torch.Tensor, positions: torch.Tensor) -> torch.Tensor:
+        from lfd.align.dtan._resample_kernel import resample_forward
+
+        if signals.requires_grad:
+            raise ValueError("cpab: the compiled resample gives no gradient to the signals; use compiled=False")
+        positions = positions.detach().contiguous()
+        out, ctx.slopes = resample_forward(signals.detach().contiguous().numpy(), positions.numpy())
+        ctx.save_for_backward(positions)
+        ctx.n_samples = signals.shape[-1]
+        return torch.from_numpy(out)
+
+    @staticmethod
+    @once_differentiable
+    def backward(ctx, grad: torch.Tensor):
+        from lfd.align.dtan._resample_kernel import resample_backward_positions, resample_backward_products
+
+        (positions,) = ctx.saved_tensors
+        products = torch.from_numpy(resample_backward_products(grad.contiguous().numpy(), ctx.slopes))
+        weight_grad = products.sum(1, keepdim=True) if products.shape[1] != 1 else products
+        return None, torch.from_numpy(
+            resample_backward_positions(weight_grad[:, 0].numpy(), positions.numpy(), ctx.n_samples)
+        )
 
 
 def _travel_time(
