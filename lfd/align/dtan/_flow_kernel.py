@@ -178,8 +178,8 @@ def flow_backward_points(grad, affine, x, first, final, forward, free, inside, e
     """The per-point terms of ``_Flow.backward`` (``grad`` float32 or float64, computed on in float64): the gradient
     of the cell fields from the final cells and the start cells (two scatter-adds in the points' order), the weights
     of the cells crossed rightward and leftward and which cells each point crossed whole (``between``
-    (n_warps, n_points, n_cells), 1.0 or 0.0, for the tensor ``einsum``), and the gradient of the points in the
-    dtype of ``grad``."""
+    (n_warps, n_points, n_cells), 1.0 or 0.0, for the tensor code's batched product), and the gradient of the
+    points in the dtype of ``grad``."""
     n_warps, n_cells = affine.shape[0], affine.shape[1]
     n_points = x.shape[1]
     grad_affine = np.zeros((n_warps, n_cells, 2))

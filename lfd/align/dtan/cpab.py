@@ -346,7 +346,8 @@ class _Flow(torch.autograd.Function):
     @staticmethod
     def _compiled_backward(ctx, grad: torch.Tensor):
         """The backward pass by :mod:`lfd.align.dtan._flow_kernel`; the weights of the cells crossed are summed by
-        the tensor code's ``einsum``, on the same tensors."""
+        the batched matrix product that the tensor code's ``einsum`` calls, on tensors of the same shapes and
+        strides."""
         from lfd.align.dtan._flow_kernel import flow_backward_cells, flow_backward_points
 
         (affine, x, knots, end, first, final, forward, free, inside, edge, v, v_edge, start, rest, crossable_right,
@@ -356,8 +357,9 @@ class _Flow(torch.autograd.Function):
             grad, affine, x, first, final, forward, free, inside, edge, v, v_edge, start, rest, end, ctx.time
         )
         between = torch.from_numpy(between)
-        w_right = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_right), between)
-        w_left = torch.einsum("wn,wnc->wc", torch.from_numpy(weight_left), between)
+        # the batched product that the tensor code's einsum("wn,wnc->wc") runs, on operands of the same strides
+        w_right = torch.bmm(torch.from_numpy(weight_right).unsqueeze(1), between)[:, 0]
+        w_left = torch.bmm(torch.from_numpy(weight_left).unsqueeze(1), between)[:, 0]
         grad_affine = flow_backward_cells(grad_affine, w_right.numpy(), w_left.numpy(), affine, knots,
                                           crossable_right, crossable_left, 1.0 / ctx.n_cells, grad)
         points = torch.from_numpy(grad_points) if ctx.needs_input_grad[1] else None
