@@ -61,6 +61,23 @@ def test_import_lfd_loads_no_heavy_package(tmp_path):
     assert loaded == []
 
 
+def test_a_run_with_a_thread_limit_and_no_torch_stage_does_not_load_torch(tmp_path):
+    out = tmp_path / "run"
+    loaded, _ = _python(f"""
+        import json, sys
+        import numpy as np
+        from lfd.align import Euclidean
+        from lfd.demos import DemoSet
+        from lfd.pipeline import Pipeline, SpatialResample
+        arcs = [np.column_stack([np.cos(u), np.sin(u)]) for u in (np.linspace(0, 1, 80) ** p for p in (0.7, 1.4))]
+        group = DemoSet.from_arrays(arcs, name="arc")
+        Pipeline(load=lambda: [group], resample=SpatialResample(0.05), align=Euclidean(), threads=1).run({str(out)!r})
+        print(json.dumps("torch" in sys.modules))
+    """, None)
+    assert (out / "metrics.csv").is_file()
+    assert loaded is False
+
+
 @pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.lerobot", "lfd.metrics",
                                      "lfd.pipeline", "lfd.report", "lfd.sampling"])
 def test_every_exported_name_is_the_one_its_module_defines(package):

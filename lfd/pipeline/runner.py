@@ -351,12 +351,9 @@ class Pipeline:
             return nullcontext()
         from threadpoolctl import threadpool_limits
 
-        try:
-            import torch
-
+        torch = sys.modules.get("torch")  # loaded by a stage that uses it (DTAN, the policy metric) when it was built;
+        if torch is not None:  # importing it here cost every run 2.6 s of CPU
             torch.set_num_threads(self.threads)
-        except ImportError:  # pragma: no cover - torch is a dependency
-            pass
         return threadpool_limits(self.threads)
 
     def run(
