@@ -197,7 +197,9 @@ def train_dtan(
     try:
         with convolutions:
             with torch.random.fork_rng(devices=[]):
-                torch.manual_seed(seed)
+                # the CPU generator, which builds the net (torch.manual_seed would also queue seeds for CUDA, XPU and
+                # MTIA, capturing a stack trace for each: 1.3 ms of CPU a training)
+                torch.default_generator.manual_seed(seed)
                 net = DTANNet(signals.shape[2], n_samples, n_cells, zero_boundary, n_recurrences)
             net = net.to(target)
             precision = net.cpa.prior_precision(length_scale, prior_variance)
