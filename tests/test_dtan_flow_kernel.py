@@ -37,3 +37,17 @@ def test_compiled_flow_equals_tensor_flow_bit_for_bit(seed):
         else:
             assert got.dtype == expected.dtype
             assert torch.equal(got, expected)
+
+
+@pytest.mark.parametrize("inclusive", [False, True])
+def test_the_knot_search_is_torchs_searchsorted_ties_included(inclusive):
+    """Oracle: ``torch.searchsorted(prefix, target, right=inclusive)`` on non-decreasing rows with repeated values,
+    at targets equal to entries, between them and beyond both ends."""
+    from lfd.align.dtan._flow_kernel import _count_below
+
+    generator = torch.Generator().manual_seed(int(inclusive))
+    prefix = torch.randint(0, 4, (6, 9), generator=generator).double().cumsum(1)
+    for w in range(prefix.shape[0]):
+        for target in torch.cat([prefix[w], prefix[w] + 0.5, torch.tensor([-1.0, float("inf")])]):
+            expected = torch.searchsorted(prefix[w], target.reshape(1), right=inclusive).item()
+            assert _count_below(prefix.numpy(), w, float(target), inclusive) == expected

@@ -65,6 +65,20 @@ def _travel_derivatives(origin, gap, v, v_target, a):  # pragma: no cover - comp
     return origin * ib + step * step * ratio, ib
 
 
+@numba.njit(cache=True, nogil=True, inline="always")
+def _count_below(prefix, w, target, inclusive):  # pragma: no cover - compiled
+    """How many of the non-decreasing ``prefix[w]`` are ``< target`` (``<= target`` when ``inclusive``), by
+    bisection: ``torch.searchsorted(prefix[w], target, right=inclusive)``."""
+    low, high = 0, prefix.shape[1]
+    while low < high:
+        middle = (low + high) // 2
+        if prefix[w, middle] < target or (inclusive and prefix[w, middle] == target):
+            low = middle + 1
+        else:
+            high = middle
+    return low
+
+
 @numba.njit(cache=True, nogil=True)
 def _cells(affine, knots, time):  # pragma: no cover - compiled
     """Per warp and cell: the velocities at the cell's ends, whether it can be crossed within ``time`` rightward
@@ -132,16 +146,10 @@ def flow_forward(affine, x, knots, time):  # pragma: no cover - compiled
             reaches = (velocity * velocity_edge > 0.0) and edge_index > 0 and edge_index < n_cells
             leave = _travel_time(point, knot, velocity, a, reaches)
             leaves = reaches and leave < time
-            # knots passed: the sorted searches of the tensor code on the same prefix sums
-            target = time - leave + prefix_right[w, c + 1]
-            below = 0
-            while below <= n_cells and prefix_right[w, below] < target:
-                below += 1
+            # knots passed: the sorted searches of the tensor code on the same prefix sums (which never decrease)
+            below = _count_below(prefix_right, w, time - leave + prefix_right[w, c + 1], False)
             passed_right = min(below, n_cells) - c - 1
-            target = prefix_left[w, c] + leave - time
-            below = 0
-            while below <= n_cells and prefix_left[w, below] <= target:
-                below += 1
+            below = _count_below(prefix_left, w, prefix_left[w, c] + leave - time, True)
             passed_left = c + 1 - max(below, 1)
             last = c
             if leaves:
