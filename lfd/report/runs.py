@@ -68,6 +68,11 @@ class Completeness:
     runs: tuple[RunStatus, ...]
     problems: tuple[str, ...] = field(default=())
 
+    def __deepcopy__(self, memo: dict) -> Completeness:
+        """Itself: it cannot change. A table carries it in ``attrs``, which pandas deep-copies at every operation
+        (the report's 10^4 operations spent 10 s copying it)."""
+        return self
+
     def count(self, state: str) -> int:
         return sum(run.state == state for run in self.runs)
 
