@@ -87,6 +87,8 @@ GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", 
 METRICS_KERNEL, SPECTRAL, MIXTURE = "lfd/metrics/_kernel.py", "lfd/metrics/_spectral.py", "lfd/align/_mixture.py"
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
 FLOW_PY = "lfd/align/dtan/_flow_kernel.py"
+POOL_PY, RESAMPLE_PY = "lfd/align/dtan/_pool_kernel.py", "lfd/align/dtan/_resample_kernel.py"
+DTAN_POOL, DTAN_RESAMPLE = ("tests/test_dtan_pool.py",), ("tests/test_dtan_resample_kernel.py",)
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
 
 MUTANTS = [
@@ -192,6 +194,15 @@ MUTANTS = [
            CPAB),
     Mutant("flow-crossing-gradient-sign", FLOW_PY, "return origin * ib + step * step * ratio, ib",
            "return origin * ib - step * step * ratio, ib", CPAB),
+    # the compiled CPU pooling + ReLU and resampling of the DTAN net (lfd/align/dtan/_pool_kernel.py,
+    # _resample_kernel.py), against torch's own operations
+    Mutant("pool-tie-takes-last-maximum", POOL_PY, "if value > best[k] or math.isnan(value):",
+           "if value >= best[k] or math.isnan(value):", DTAN_POOL),
+    Mutant("pool-gradient-through-clamped-zero", POOL_PY, "if out[i, j, k] > 0.0 or math.isnan(out[i, j, k]):",
+           "if out[i, j, k] >= 0.0 or math.isnan(out[i, j, k]):", DTAN_POOL),
+    Mutant("resample-gradient-kept-outside-the-clamp", RESAMPLE_PY,
+           "grad[w, p] = weight_grad[w, p] * (n_samples - 1) if inside else 0.0",
+           "grad[w, p] = weight_grad[w, p] * (n_samples - 1)", DTAN_RESAMPLE),
     Mutant("cpab-zero-boundary-at-one-wrong", CPAB_PY, "last[-2:] = (1.0, 1.0)", "last[-2:] = (0.0, 1.0)", CPAB),
     # --- LeRobot export
     Mutant("export-last-action-previous", EXPORT_PY, "np.concatenate([state[1:], state[-1:]])",
