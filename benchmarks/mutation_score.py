@@ -172,7 +172,6 @@ MUTANTS = [
            "mapped = x[match.path[:, 1]]", DTWGI),
     Mutant("euclidean-midrange", "lfd/align/euclidean.py", "barycenter=series.mean(axis=0)",
            "barycenter=0.5 * (series.min(axis=0) + series.max(axis=0))", ALIGN),
-    # --- CPAB
     # --- the paper's GMM fit, compiled (lfd/align/_mixture.py), against scikit-learn's fitted mixture
     Mutant("bgmm-stick-breaking-shifted", MIXTURE,
            "np.hstack((0, np.cumsum(digamma(b) - digamma_sum)[:-1]))",
@@ -185,6 +184,7 @@ MUTANTS = [
            "spectrum[..., 1:positive] = half[..., 1:positive] * 1.0", ("tests/test_spectral.py",)),
     Mutant("csd-segments-not-detrended", SPECTRAL, "segment = segment - np.mean(segment, -1, keepdims=True)",
            "segment = segment", ("tests/test_spectral.py",)),
+    # --- CPAB
     Mutant("cpab-offset-gradient-sign", CPAB_PY, "d_offset = rest * _expm1_ratio(z)", "d_offset = -rest * _expm1_ratio(z)",
            CPAB),
     Mutant("cpab-crossing-gradient-sign", CPAB_PY, "return origin * ib + (gap / v) ** 2 * ratio, ib",

@@ -35,9 +35,10 @@ def costs(out: Path) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", nargs="+", type=Path, help="folders written by scripts/reproduce.py")
-    columns = [costs(out) for out in parser.parse_args().out]
+    folders = parser.parse_args().out
+    columns = [costs(out) for out in folders]
     names = list(dict.fromkeys(name for column in columns for name in column))
-    print("| seconds | " + " | ".join(str(out) for out in parser.parse_args().out) + " |")
+    print("| seconds | " + " | ".join(str(out) for out in folders) + " |")
     print("|---|" + "---|" * len(columns))
     for name in names:
         print(f"| {name} | " + " | ".join(f"{column.get(name, 0.0):.1f}" for column in columns) + " |")
