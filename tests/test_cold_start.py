@@ -61,7 +61,7 @@ def test_import_lfd_loads_no_heavy_package(tmp_path):
     assert loaded == []
 
 
-def test_a_run_with_a_thread_limit_and_no_torch_stage_does_not_load_torch(tmp_path):
+def test_a_run_of_positions_with_a_thread_limit_loads_neither_torch_nor_scipys_rotations(tmp_path):
     out = tmp_path / "run"
     loaded, _ = _python(f"""
         import json, sys
@@ -72,10 +72,10 @@ def test_a_run_with_a_thread_limit_and_no_torch_stage_does_not_load_torch(tmp_pa
         arcs = [np.column_stack([np.cos(u), np.sin(u)]) for u in (np.linspace(0, 1, 80) ** p for p in (0.7, 1.4))]
         group = DemoSet.from_arrays(arcs, name="arc")
         Pipeline(load=lambda: [group], resample=SpatialResample(0.05), align=Euclidean(), threads=1).run({str(out)!r})
-        print(json.dumps("torch" in sys.modules))
+        print(json.dumps([name for name in ("torch", "scipy.spatial.transform") if name in sys.modules]))
     """, None)
     assert (out / "metrics.csv").is_file()
-    assert loaded is False
+    assert loaded == []
 
 
 @pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.lerobot", "lfd.metrics",

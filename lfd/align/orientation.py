@@ -34,7 +34,6 @@ from __future__ import annotations
 
 import math
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from lfd.demos import DemoError, DemoSet
 from lfd.sampling.resample import continuous_signs, slerp_at
@@ -133,6 +132,8 @@ class TangentSpace:
     """
 
     def __init__(self, base: np.ndarray) -> None:
+        from scipy.spatial.transform import Rotation  # scipy.spatial loads with the first pose set (0.4 s of CPU)
+
         self.base = Rotation.from_quat(np.asarray(base, dtype=np.float64))
 
     @classmethod
@@ -144,7 +145,7 @@ class TangentSpace:
 
     def log(self, q: np.ndarray, where: str = "orientations") -> np.ndarray:
         """Tangent coordinates (n, 3) of quaternions (n, 4); DemoError naming ``where`` beyond :data:`MAX_SPREAD`."""
-        vectors = (self.base.inv() * Rotation.from_quat(q)).as_rotvec()
+        vectors = (self.base.inv() * type(self.base).from_quat(q)).as_rotvec()
         angles = np.linalg.norm(vectors, axis=1)
         far = int(np.argmax(angles))
         if angles[far] > MAX_SPREAD:
@@ -158,7 +159,7 @@ class TangentSpace:
     def exp(self, vectors: np.ndarray) -> np.ndarray:
         """Quaternions (..., 4) of tangent coordinates (..., 3): ``base exp(r)``, signs continuous along each path."""
         vectors = np.asarray(vectors, dtype=np.float64)
-        flat = (self.base * Rotation.from_rotvec(vectors.reshape(-1, 3))).as_quat()
+        flat = (self.base * type(self.base).from_rotvec(vectors.reshape(-1, 3))).as_quat()
         paths = flat.reshape(-1, vectors.shape[-2], 4)
         return np.stack([continuous_signs(path) for path in paths]).reshape(*vectors.shape[:-1], 4)
 
