@@ -2,7 +2,8 @@
 joblib launcher): its job folders must hold what ``lfd -m`` writes for the same sweep.
 
 The oracle is ``lfd -m experiment=f7b`` itself, a real process, run into another folder: every job's ``metrics.csv``
-must be the same bytes, each folder complete, and the script's ``wall_times.json`` must list every job once.
+must be the same bytes, each folder complete, and the script's ``wall_times.json`` must list every job once. The
+script ends without multiprocessing's warning of leaked semaphores (tqdm's lock in the workers, once).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ def test_the_pooled_reproduction_writes_what_lfd_m_writes(tmp_path):
                             cwd=tmp_path, capture_output=True, text=True, timeout=600,
                             env={**os.environ, "HF_HUB_OFFLINE": "1"})
     assert script.returncode == 0, script.stderr[-2000:]
+    assert "leaked semaphore" not in script.stderr  # the resource tracker's warning when a worker's lock leaks
     direct = _lfd("-m", "experiment=f7b", f"hydra.sweep.dir={tmp_path / 'direct'}", cwd=tmp_path)
     assert direct.returncode == 0, direct.stderr[-2000:]
 

@@ -24,6 +24,7 @@ files are missing or do not match their SHA-256 in ``run.json`` (changed after t
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import io
 import json
@@ -480,7 +481,7 @@ class Pipeline:
             return results
         from tqdm.auto import tqdm
 
-        return tqdm(results, total=total, desc=self.label, unit="group")
+        return _bar_class(tqdm)(results, total=total, desc=self.label, unit="group")
 
     @staticmethod
     def _save_group(out: Path, file: str, result: GroupResult) -> dict[str, str]:
@@ -536,6 +537,15 @@ class Pipeline:
         figure.savefig(buffer, format="png", dpi=110)
         plt.close(figure)
         write_atomic(out / "figures" / "barycenters.png", buffer.getvalue())
+
+
+@functools.cache
+def _bar_class(tqdm: type) -> type:
+    """``tqdm`` with a thread lock of its own. tqdm's default lock holds a multiprocessing lock, which in a launcher's
+    worker (loky's start method) is a named semaphore that leaks when the sweep ends the worker: the resource
+    tracker's "leaked semaphore objects" warning at the end of ``scripts/reproduce.py``. A run's bar is written by
+    one process. A subclass, so that the lock of anyone else's bars in this process stays tqdm's."""
+    return type("Progress", (tqdm,), {"_lock": threading.RLock()})
 
 
 def _count(value: Any, name: str) -> int:
