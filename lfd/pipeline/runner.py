@@ -55,6 +55,7 @@ __all__ = [
     "ResumeMismatch",
     "TIMINGS",
     "WriteError",
+    "csv_text",
     "die_with_parent",
     "read_state",
     "refuse_existing_run",
@@ -500,14 +501,12 @@ class Pipeline:
     def _write_tables(out: Path, names: Sequence[str], done: Mapping[int, GroupResult], signature: str | None,
                       digests: Mapping[int, Mapping[str, str]], complete: bool = False) -> None:
         """Rewrite ``metrics.csv`` and ``timings.csv`` from the finished rows (loader order), then ``run.json``."""
-        import pandas as pd
-
         rows = [done[index].row for index in sorted(done)]
         metrics = [{key: value for key, value in row.items() if not key.startswith(TIMING_PREFIXES)} for row in rows]
         timings = [{"group": row["group"], **{key: row[key] for key in row if key.startswith(TIMING_PREFIXES)}}
                    for row in rows]
         for name, table in ((RUN_MARKER, metrics), (TIMINGS, timings)):
-            write_atomic(out / name, pd.DataFrame(table).to_csv(index=False) if table else "")
+            write_atomic(out / name, csv_text(table) if table else "")
         write_state(
             out,
             state="complete" if complete else "running",
@@ -537,6 +536,58 @@ class Pipeline:
         figure.savefig(buffer, format="png", dpi=110)
         plt.close(figure)
         write_atomic(out / "figures" / "barycenters.png", buffer.getvalue())
+
+
+def csv_text(rows: Sequence[Mapping[str, Any]]) -> str:
+    """``pandas.DataFrame(rows).to_csv(index=False)``, the same text, without loading pandas (0.4 s of CPU in every
+    run's process).
+
+    The columns are the rows' keys in the order they first appear; a row without a key has no value there. Each
+    column is written as pandas types it: integers alone as integers; numbers with gaps (a missing key, None, NaN) or
+    with fractions as float64 (``3`` is ``3.0``; a gap is empty); booleans alone as ``True`` / ``False``; anything
+    else as text (``str``), a gap empty. Quoted as the csv module does by default (pandas writes with it), one line
+    a row. A numpy float of another width than 64 bits (float32, float16) has pandas' own rules: pandas writes those
+    rows.
+    """
+    import csv
+
+    if any(isinstance(value, np.floating) and not isinstance(value, np.float64)
+           for row in rows for value in row.values()):
+        import pandas as pd
+
+        return pd.DataFrame(rows).to_csv(index=False)
+    columns = list(dict.fromkeys(key for row in rows for key in row))
+    cells = [_csv_column([row.get(key) for row in rows]) for key in columns]
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(columns)
+    writer.writerows(zip(*cells, strict=True))
+    return buffer.getvalue()
+
+
+def _csv_kind(value: Any) -> str:
+    if value is None:
+        return "gap"
+    if isinstance(value, bool | np.bool_):
+        return "bool"
+    if isinstance(value, int | np.integer):
+        return "int" if -(2**63) <= value < 2**63 else "text"  # beyond int64: pandas keeps the objects
+    if isinstance(value, float):  # numpy's float64 too
+        return "gap" if value != value else "float"
+    return "text"
+
+
+def _csv_column(values: list[Any]) -> list[str]:
+    """A column's cells as pandas writes them (:func:`csv_text`); None is a gap (a row without the key, too)."""
+    kinds = [_csv_kind(value) for value in values]
+    present = set(kinds)
+    if present == {"int"}:
+        return [str(int(value)) for value in values]
+    if present == {"bool"}:
+        return [str(bool(value)) for value in values]
+    if present <= {"int", "float", "gap"} and present != {"gap"}:
+        return ["" if kind == "gap" else str(np.float64(value)) for value, kind in zip(values, kinds, strict=True)]
+    return ["" if kind == "gap" else str(value) for value, kind in zip(values, kinds, strict=True)]
 
 
 @functools.cache
