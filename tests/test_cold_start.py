@@ -78,6 +78,27 @@ def test_a_run_of_positions_with_a_thread_limit_loads_neither_torch_nor_scipys_r
     assert loaded == []
 
 
+def test_the_bars_of_a_run_and_of_dtan_create_no_multiprocessing_lock(tmp_path):
+    """tqdm's default lock makes a multiprocessing lock with a process's first bar: a named semaphore in a sweep's
+    worker, which leaked when the worker ended (the resource tracker's warning). lfd's bars, shown or not, use none."""
+    out = tmp_path / "run"
+    made, _ = _python(f"""
+        import json
+        import numpy as np
+        import tqdm.std
+        from lfd.align.dtan import DTAN
+        from lfd.demos import DemoSet
+        from lfd.pipeline import Pipeline, SpatialResample
+        arcs = [np.column_stack([np.cos(u), np.sin(u)]) for u in (np.linspace(0, 1, 80) ** p for p in (0.7, 1.4))]
+        group = DemoSet.from_arrays(arcs, name="arc")
+        Pipeline(load=lambda: [group], resample=SpatialResample(0.05), align=DTAN(epochs=2, n_points=60),
+                 progress=True).run({str(out)!r})
+        print(json.dumps(hasattr(tqdm.std.TqdmDefaultWriteLock, "mp_lock")))
+    """, None)
+    assert (out / "metrics.csv").is_file()
+    assert made is False
+
+
 @pytest.mark.parametrize("package", ["lfd", "lfd.align", "lfd.align.dtan", "lfd.datasets", "lfd.lerobot", "lfd.metrics",
                                      "lfd.pipeline", "lfd.report", "lfd.sampling"])
 def test_every_exported_name_is_the_one_its_module_defines(package):

@@ -22,7 +22,7 @@ FLOORS: list[tuple[str, tuple[str, ...]]] = [
     # the data model, and the private helpers (compiled kernels shared by sampling, metrics and online streams),
     # and the lock file, which read nothing of lfd above them
     ("demos", ("lfd.demos", "lfd._cache", "lfd._lazy", "lfd._command_signals", "lfd._arguments", "lfd.lock",
-               "lfd.sampling._kernel")),
+               "lfd._progress", "lfd.sampling._kernel")),
     # distances between point sets and synchrony measures: optimal delta (paper Sec. III-A) steps by the Hausdorff
     # distance, so the measures sit below spatial sampling
     ("measures", ("lfd.metrics",)),

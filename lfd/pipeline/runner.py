@@ -24,7 +24,6 @@ files are missing or do not match their SHA-256 in ``run.json`` (changed after t
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import io
 import json
@@ -480,9 +479,9 @@ class Pipeline:
     def _bar(self, results, total: int):
         if not self.progress:
             return results
-        from tqdm.auto import tqdm
+        from lfd._progress import bar
 
-        return _bar_class(tqdm)(results, total=total, desc=self.label, unit="group")
+        return bar(results, total=total, desc=self.label, unit="group")
 
     @staticmethod
     def _save_group(out: Path, file: str, result: GroupResult) -> dict[str, str]:
@@ -588,15 +587,6 @@ def _csv_column(values: list[Any]) -> list[str]:
     if present <= {"int", "float", "gap"} and present != {"gap"}:
         return ["" if kind == "gap" else str(np.float64(value)) for value, kind in zip(values, kinds, strict=True)]
     return ["" if kind == "gap" else str(value) for value, kind in zip(values, kinds, strict=True)]
-
-
-@functools.cache
-def _bar_class(tqdm: type) -> type:
-    """``tqdm`` with a thread lock of its own. tqdm's default lock holds a multiprocessing lock, which in a launcher's
-    worker (loky's start method) is a named semaphore that leaks when the sweep ends the worker: the resource
-    tracker's "leaked semaphore objects" warning at the end of ``scripts/reproduce.py``. A run's bar is written by
-    one process. A subclass, so that the lock of anyone else's bars in this process stays tqdm's."""
-    return type("Progress", (tqdm,), {"_lock": threading.RLock()})
 
 
 def _count(value: Any, name: str) -> int:

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
-from tqdm.auto import tqdm
 
+from lfd._progress import bar
 from lfd.align.dtan.cpab import resample
 from lfd.align.dtan.net import DTANNet, receptive_field
 
@@ -208,7 +208,7 @@ def train_dtan(
             inputs = torch.as_tensor(standard.transpose(0, 2, 1), dtype=torch.float32, device=target).contiguous()
             optimizer = _FusedAdam(list(net.parameters()), lr=lr)
             history = np.empty(epochs)
-            for epoch in tqdm(range(epochs), desc="dtan", disable=not progress, leave=False):
+            for epoch in bar(range(epochs), desc="dtan", disable=not progress, leave=False):
                 optimizer.zero_grad()
                 aligned, _, thetas = net(inputs)
                 if loss == "variance":
