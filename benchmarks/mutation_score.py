@@ -90,6 +90,7 @@ FLOW_PY = "lfd/align/dtan/_flow_kernel.py"
 POOL_PY, RESAMPLE_PY = "lfd/align/dtan/_pool_kernel.py", "lfd/align/dtan/_resample_kernel.py"
 DTAN_POOL, DTAN_RESAMPLE = ("tests/test_dtan_pool.py",), ("tests/test_dtan_resample_kernel.py",)
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
+PROGRESS_PY, TABLE = "lfd/_progress.py", ("tests/test_metrics_table.py",)
 
 MUTANTS = [
     # --- spatial sampling
@@ -216,6 +217,17 @@ MUTANTS = [
            "        except (ValueError, KeyError) as error:  # noqa: BLE001", RUNNER),
     Mutant("runner-error-not-recorded", RUNNER_PY, 'row["error"] = f"{type(error).__name__}: {error}"',
            'row["error"] = ""', RUNNER),
+    # the run's tables without pandas (csv_text, against pandas' own to_csv) and the thread-locked progress bars
+    Mutant("table-integers-written-as-floats", RUNNER_PY, "        return [str(int(value)) for value in values]",
+           "        return [str(float(value)) for value in values]", TABLE),
+    Mutant("table-nan-written-as-text", RUNNER_PY, 'return "gap" if value != value else "float"', 'return "float"',
+           TABLE),
+    Mutant("table-booleans-among-numbers-as-numbers", RUNNER_PY,
+           'if present <= {"int", "float", "gap"} and present != {"gap"}:',
+           'if present <= {"int", "float", "gap", "bool"} and present != {"gap"}:', TABLE),
+    Mutant("progress-bar-with-tqdms-own-lock", PROGRESS_PY,
+           'return type("Progress", (tqdm,), {"_lock": threading.RLock()})', "return tqdm",
+           ("tests/test_cold_start.py::test_the_bars_of_a_run_and_of_dtan_create_no_multiprocessing_lock",)),
 ]
 
 

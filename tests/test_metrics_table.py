@@ -12,7 +12,7 @@ import json
 
 import numpy as np
 import pandas as pd
-from hypothesis import given
+from hypothesis import example, given
 from hypothesis import strategies as st
 
 from lfd.demos import DemoSet
@@ -44,6 +44,10 @@ def _one_kind_columns(draw_values):
 
 
 @given(ROWS)
+@example([{"rho": 0.5}, {"rho": float("nan")}, {"rho": np.float64("nan"), "group": "a"}])  # NaN: a gap
+@example([{"rho": "x"}, {"rho": float("nan")}, {"rho": None}])  # gaps in text
+@example([{"n_demos": 3}, {"n_demos": float("inf")}, {"n_demos": -0.0}, {"group": "g"}])
+@example([{"converged": True}, {"converged": 1}, {"converged": 2.5}])  # booleans among numbers: text
 def test_any_rows_are_written_as_pandas_writes_them(rows):
     assert csv_text(rows) == pd.DataFrame(rows).to_csv(index=False)
 
