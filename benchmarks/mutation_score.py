@@ -144,8 +144,10 @@ MUTANTS = [
            ("tests/test_align_methods.py::test_dtw_aligned_demos_follow_their_paths",)),
     # --- metrics
     Mutant("hausdorff-one-direction", GEOMETRY,
-           "return float(max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0]))",
-           "return float(directed_hausdorff(a, b)[0])", METRICS),
+           "return math.sqrt(max(_directed_hausdorff_squared(a, b), _directed_hausdorff_squared(b, a)))",
+           "return math.sqrt(_directed_hausdorff_squared(a, b))", METRICS),
+    Mutant("hausdorff-scan-stops-at-the-end-of-b", METRICS_KERNEL, "            if j >= n_b:\n                j -= n_b",
+           "            if j >= n_b:\n                break", (f"{O}test_hausdorff_is_scipys_number_to_the_bit",)),
     Mutant("dtw-no-diagonal-step", METRICS_KERNEL, "cell_0 = cost_0[j] + min(up, left_0, diag)",
            "cell_0 = cost_0[j] + min(up, left_0)", METRICS),
     Mutant("dtw-last-rows-no-diagonal-step", METRICS_KERNEL, "left_0 = cost_0[j] + min(up, left_0, diag)",

@@ -61,20 +61,23 @@ def test_import_lfd_loads_no_heavy_package(tmp_path):
     assert loaded == []
 
 
-def test_a_run_of_positions_with_a_thread_limit_loads_neither_torch_nor_scipys_rotations(tmp_path):
+def test_a_run_of_positions_with_a_thread_limit_loads_neither_torch_nor_scipy_spatial_nor_pandas(tmp_path):
+    """The thread limit without torch; the Hausdorff distances without scipy.spatial (lfd's compiled kernel), no
+    rotations without orientations, the tables without pandas."""
     out = tmp_path / "run"
     loaded, _ = _python(f"""
         import json, sys
         import numpy as np
         from lfd.align import Euclidean
         from lfd.demos import DemoSet
-        from lfd.pipeline import Pipeline, SpatialResample
+        from lfd.pipeline import AlignmentMetrics, Pipeline, SpatialResample
         arcs = [np.column_stack([np.cos(u), np.sin(u)]) for u in (np.linspace(0, 1, 80) ** p for p in (0.7, 1.4))]
         group = DemoSet.from_arrays(arcs, name="arc")
-        Pipeline(load=lambda: [group], resample=SpatialResample(0.05), align=Euclidean(), threads=1).run({str(out)!r})
-        print(json.dumps([name for name in ("torch", "scipy.spatial.transform") if name in sys.modules]))
+        Pipeline(load=lambda: [group], resample=SpatialResample(0.05), align=Euclidean(),
+                 metrics=[AlignmentMetrics(n_points=100)], threads=1).run({str(out)!r})
+        print(json.dumps([name for name in ("torch", "scipy.spatial", "pandas") if name in sys.modules]))
     """, None)
-    assert (out / "metrics.csv").is_file()
+    assert "hausdorff" in (out / "metrics.csv").read_text().splitlines()[0].split(",")
     assert loaded == []
 
 

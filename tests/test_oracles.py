@@ -126,6 +126,22 @@ def test_hausdorff_is_symmetric_on_asymmetric_sets():
         assert hausdorff(a, b) == pytest.approx(oracle.hausdorff(a.tolist(), b.tolist()), abs=1e-12)
 
 
+
+def test_hausdorff_is_scipys_number_to_the_bit():
+    """lfd's compiled distance against scipy's directed_hausdorff, exactly: random sets at scales 1e-5..1e3, integer
+    grids full of ties, and curves (where each scan starts beside the last nearest point), in 1-3 dimensions."""
+    rng = np.random.default_rng(17)
+    for trial in range(600):
+        n_a, n_b = rng.integers(1, 60, 2)
+        n_dims = int(rng.integers(1, 4))
+        if trial % 3 == 0:
+            a, b = (rng.integers(0, 4, (n, n_dims)).astype(float) for n in (n_a, n_b))
+        elif trial % 3 == 1:
+            a, b = (rng.normal(size=(n, n_dims)) * 10 ** rng.uniform(-5, 3) for n in (n_a, n_b))
+        else:
+            a, b = (np.cumsum(rng.normal(size=(n, n_dims)), axis=0) for n in (n_a, n_b))
+        assert hausdorff(a, b) == max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0])
+
 # --- optimal delta --------------------------------------------------------------------------------------------------
 
 

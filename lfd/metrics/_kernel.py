@@ -1,6 +1,6 @@
-"""What the distances between two sampled curves share: the checks of two point sets and the compiled DTW recursion
-(position and pose costs), read by :mod:`lfd.metrics.geometry`, :mod:`lfd.metrics.dtw` and
-:mod:`lfd.metrics.orientation`.
+"""What the distances between two sampled curves share: the checks of two point sets, the compiled directed
+Hausdorff distance and the compiled DTW recursion (position and pose costs), read by :mod:`lfd.metrics.geometry`,
+:mod:`lfd.metrics.dtw` and :mod:`lfd.metrics.orientation`.
 """
 
 from __future__ import annotations
@@ -28,6 +28,36 @@ def _pair(a: np.ndarray, b: np.ndarray, who: str) -> tuple[np.ndarray, np.ndarra
     if a.shape[1] != b.shape[1]:
         raise ValueError(f"{who}: a has {a.shape[1]} dimensions, b has {b.shape[1]}")
     return a, b
+
+
+@numba.njit(cache=True, nogil=True)
+def _directed_hausdorff_squared(a, b):  # pragma: no cover - compiled
+    """``max_i min_j |a_i - b_j|^2``, each squared distance summed over the dimensions in order.
+
+    The scan of b for a_i stops at the first b_j closer than the largest minimum so far (a_i cannot raise it: Taha &
+    Hanbury's early break), and starts where the scan for a_(i-1) ended (along a curve, next to the nearest point):
+    the result is the exact maximum, whatever the order."""
+    n_a, n_b, n_dims = a.shape[0], b.shape[0], a.shape[1]
+    largest, start = 0.0, 0
+    for i in range(n_a):
+        smallest, nearest, beaten = np.inf, start, False
+        for step in range(n_b):
+            j = start + step
+            if j >= n_b:
+                j -= n_b
+            dist = 0.0
+            for k in range(n_dims):
+                diff = a[i, k] - b[j, k]
+                dist += diff * diff
+            if dist < largest:
+                beaten, nearest = True, j
+                break
+            if dist < smallest:
+                smallest, nearest = dist, j
+        start = nearest
+        if not beaten and smallest > largest:
+            largest = smallest
+    return largest
 
 
 #: Rows of ``a`` the DTW recursion advances together (:func:`_dtw_score`).

@@ -1,18 +1,22 @@
 """Geometric distances between two sampled curves: Hausdorff distance and DTW score (SPEC §5); the pose form of the
 DTW score adds the rotation angle of pose spatial sampling (``lfd.sampling._kernel._angle``). The checks of two
-point sets and the compiled DTW recursion, which the DTW path and the pose DTW score share, are in
-:mod:`lfd.metrics._kernel`.
+point sets, the compiled directed Hausdorff distance and the compiled DTW recursion, which the DTW path and the pose
+DTW score share, are in :mod:`lfd.metrics._kernel`.
 
 References
 ----------
 Müller, M. (2007). Dynamic Time Warping. In *Information Retrieval for Music and Motion*, Springer.
+Taha, A. A., & Hanbury, A. (2015). An efficient algorithm for calculating the exact Hausdorff distance. *IEEE
+Transactions on Pattern Analysis and Machine Intelligence* 37(11) (the early break of the directed distance).
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from lfd.metrics._kernel import _dtw_score, _pair
+from lfd.metrics._kernel import _directed_hausdorff_squared, _dtw_score, _pair
 
 __all__ = ["dtw_score", "hausdorff"]
 
@@ -28,12 +32,13 @@ def hausdorff(a: np.ndarray, b: np.ndarray) -> float:
     Returns
     -------
     float
-        ``max(sup_a inf_b |a - b|, sup_b inf_a |a - b|)``, in the unit of the points.
+        ``max(sup_a inf_b |a - b|, sup_b inf_a |a - b|)``, in the unit of the points: the same number as
+        ``max(scipy.spatial.distance.directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0])`` (tested), each
+        squared distance summed over the dimensions in order, the square root taken once.
     """
-    from scipy.spatial.distance import directed_hausdorff  # scipy.spatial loads with the first Hausdorff distance
-
     a, b = _pair(a, b, "hausdorff")
-    return float(max(directed_hausdorff(a, b)[0], directed_hausdorff(b, a)[0]))
+    a, b = np.ascontiguousarray(a), np.ascontiguousarray(b)
+    return math.sqrt(max(_directed_hausdorff_squared(a, b), _directed_hausdorff_squared(b, a)))
 
 
 def dtw_score(a: np.ndarray, b: np.ndarray, root: bool = False) -> float:
