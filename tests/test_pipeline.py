@@ -9,6 +9,7 @@ import sys
 import numpy as np
 import pandas as pd
 import pytest
+from PIL import Image
 
 from lfd.align import Euclidean, GMR
 from lfd.demos import DemoSet
@@ -60,7 +61,9 @@ def test_runner_chains_stages_and_records_a_failing_group(tmp_path):
     assert "still" in rows and rows["still"]["error"], "a demo without motion must fail in its own row"
     table = pd.read_csv(tmp_path / "metrics.csv", keep_default_na=False)
     assert list(table["group"]) == ["small", "large", "still"]
-    assert (tmp_path / "groups" / "small.npz").exists() and (tmp_path / "figures" / "barycenters.png").exists()
+    assert (tmp_path / "groups" / "small.npz").exists()
+    with Image.open(tmp_path / "figures" / "barycenters.png") as image:  # a PNG that PIL reads, with curves on it
+        assert image.format == "PNG" and min(np.asarray(image.convert("L")).ravel()) < 128
 
 
 def test_groups_run_in_parallel_processes_with_the_same_result(tmp_path):

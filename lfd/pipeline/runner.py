@@ -485,9 +485,12 @@ class Pipeline:
 
     @staticmethod
     def _save_group(out: Path, file: str, result: GroupResult) -> dict[str, str]:
-        """The group's arrays, then its row (whose presence marks the group done); the SHA-256 of both files."""
+        """The group's arrays, then its row (whose presence marks the group done); the SHA-256 of both files.
+
+        The arrays are stored, not compressed: sampled curves compress by 12 % (a reproduction's 224 MB to 197 MB),
+        and zlib took 8 s of its CPU."""
         buffer = io.BytesIO()
-        np.savez_compressed(buffer, **_arrays(result))
+        np.savez(buffer, **_arrays(result))
         record = {"row": result.row, "traceback": result.traceback}
         digests = {}
         for kind, data in (("npz", buffer.getvalue()),
@@ -521,9 +524,7 @@ class Pipeline:
 
     def _draw(self, out: Path, names: Sequence[str], files: Sequence[str]) -> None:
         """The overlay figure of every group, from the saved arrays."""
-        import matplotlib.pyplot as plt
-
-        from lfd.figures import barycenter_overlays
+        from lfd.figures import barycenter_overlays, png
 
         groups = {}
         for name, file in zip(names, files, strict=True):
@@ -531,10 +532,7 @@ class Pipeline:
                 groups[name] = dict(arrays)
         figure = barycenter_overlays(groups, title=self.label)
         (out / "figures").mkdir(exist_ok=True)
-        buffer = io.BytesIO()
-        figure.savefig(buffer, format="png", dpi=110)
-        plt.close(figure)
-        write_atomic(out / "figures" / "barycenters.png", buffer.getvalue())
+        write_atomic(out / "figures" / "barycenters.png", png(figure, dpi=110))
 
 
 def csv_text(rows: Sequence[Mapping[str, Any]]) -> str:

@@ -35,7 +35,7 @@ class _Figures:
         self.saved: set[str] = set()
 
     def save(self, figure, name: str, caption: str) -> str:
-        import matplotlib.pyplot as plt
+        from lfd.figures import png
 
         name = base = re.sub(r"[^A-Za-z0-9_.-]+", "_", name)
         copy = 1
@@ -43,8 +43,7 @@ class _Figures:
             copy += 1
             name = f"{base}_{copy}"
         self.saved.add(name)
-        figure.savefig(self.folder / f"{name}.png", dpi=150)
-        plt.close(figure)
+        (self.folder / f"{name}.png").write_bytes(png(figure, dpi=150))
         return f"![{caption}](figures/{name}.png)\n\n*{caption}*\n"
 
 
