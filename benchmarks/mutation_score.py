@@ -237,6 +237,8 @@ MUTANTS = [
     Mutant("terminal-line-printed-after-another-bar", "lfd/cli.py",
            'print(("\\r\\033[K" if terminal else "") + text, file=file, flush=True)',
            "print(text, file=file, flush=True)", ("tests/test_terminal_lines.py",)),
+    Mutant("stream-entries-built-once-for-all", "lfd/online/stream.py", "    if name not in _ENTRIES:\n",
+           "    if not _ENTRIES:\n", ("tests/test_online_stream.py",)),
 ]
 
 

@@ -68,6 +68,22 @@ def test_pose_stream_equals_batch_on_synthetic_poses(delta, lam, with_positions)
         _assert_same(batch, [*outputs, stream.finish()])
 
 
+@pytest.mark.parametrize("first", ["pose", "positions"])
+def test_either_stream_made_first_in_a_process_leaves_the_other_whole(monkeypatch, first):
+    """A process's first stream builds only its own compiled entry points; the other kind, made next, builds its
+    own (a pose stream made first once left the position stream without any: KeyError)."""
+    import lfd.online.stream as stream_module
+
+    monkeypatch.setattr(stream_module, "_ENTRIES", {})  # as in a fresh process
+    demo = make_comanipulation(n_demos=1, n_samples=300, orientation="sweep", seed=2)[0]
+    makers = {"pose": lambda: PoseStream(3, 0.01, 0.1), "positions": lambda: SpatialStream(3, 0.01)}
+    streams = {name: makers[name]() for name in (first, *(name for name in makers if name != first))}
+    _assert_same(lfd.pose_spatial_sampling(demo.t, demo.x, demo.q, 0.01, 0.1, include_end=True),
+                 [streams["pose"].push(demo.t, demo.x, demo.q), streams["pose"].finish()])
+    _assert_same(lfd.spatial_sampling(demo.t, demo.x, 0.01, include_end=True),
+                 [streams["positions"].push(demo.t, demo.x), streams["positions"].finish()])
+
+
 def _recording(seed, n_samples, n_dims, pause_every):
     """A random walk with pauses (repeated positions) and uneven, strictly increasing times."""
     rng = np.random.default_rng(seed)

@@ -232,22 +232,19 @@ def _start_state(state, delta, tolerance, n_dims, rows):  # pragma: no cover - c
     state[_DELTA] = delta
 
 
-def _entry(dispatcher, signature):
-    """``dispatcher`` compiled (or loaded from numba's cache) for ``signature``, called past numba's type dispatch
-    (about 1 us a call with five arguments, measured; the stream's methods make the types certain)."""
-    return dispatcher.compile(signature)
+def _entry(name: str):
+    """The stream's compiled entry point ``name`` (:data:`_KERNELS`): compiled, or loaded from numba's cache, for its
+    signature on first use in the process, and called past numba's type dispatch (about 1 us a call with five
+    arguments, measured; the stream's methods make the types certain). Each is built on its own first use, in any
+    order: a pose stream made first does not leave the position stream's entry points unbuilt."""
+    if name not in _ENTRIES:
+        kernel, signature = _KERNELS[name]
+        _ENTRIES[name] = kernel.compile(signature)
+    return _ENTRIES[name]
 
 
 _VECTOR, _MATRIX = types.Array(types.float64, 1, "C"), types.Array(types.float64, 2, "C")
 _ENTRIES: dict = {}
-
-
-def _entries():
-    if not _ENTRIES:
-        _ENTRIES["one"] = _entry(_push_one, (_VECTOR, types.float64, types.Array(types.float64, 1, "A")))
-        _ENTRIES["chunk"] = _entry(_push_positions, (_VECTOR, _VECTOR, _MATRIX, _VECTOR, _MATRIX))
-        _ENTRIES["start"] = _entry(_start_state, (_VECTOR, types.float64, types.float64, types.int64, types.int64))
-    return _ENTRIES
 
 
 def _refusal(label: str, index: int, problem: int, t) -> DemoError:
@@ -281,8 +278,7 @@ class SpatialStream:
             raise ValueError(f"stream '{label}': n_dims must be a positive integer, got {n_dims!r}")
         self.n_dims, self.label = int(n_dims), label
         self.delta, self.tolerance = _check_step(delta, tolerance)
-        entries = _entries()
-        self._one, self._chunk = entries["one"], entries["chunk"]
+        self._one, self._chunk = _entry("one"), _entry("chunk")
         n, rows = self.n_dims, _FIRST_ROOM
         self._shape = (n,)
         self._buffer = np.zeros(_HEADER + 2 * n + rows * (2 + n))
@@ -363,7 +359,7 @@ class SpatialStream:
 
     def reset(self) -> None:
         """Start a new demonstration (the step and tolerance stay)."""
-        _entries()["start"](self._state, self.delta, self.tolerance, self.n_dims, self._rows)
+        _entry("start")(self._state, self.delta, self.tolerance, self.n_dims, self._rows)
 
     @property
     def n_outputs(self) -> int:
@@ -502,6 +498,16 @@ def _start_pose_state(state, delta, tolerance, lam):  # pragma: no cover - compi
     state[_DELTA], state[_DELTA_SQ] = delta, lam
 
 
+#: The entry points of :func:`_entry`: name -> (kernel, signature).
+_KERNELS = {
+    "one": (_push_one, (_VECTOR, types.float64, types.Array(types.float64, 1, "A"))),
+    "chunk": (_push_positions, (_VECTOR, _VECTOR, _MATRIX, _VECTOR, _MATRIX)),
+    "start": (_start_state, (_VECTOR, types.float64, types.float64, types.int64, types.int64)),
+    "pose": (_push_poses, (_VECTOR, _VECTOR, _MATRIX, _MATRIX, _VECTOR, _MATRIX, _MATRIX, _VECTOR, *[_MATRIX] * 5,
+                           _VECTOR, _MATRIX, _MATRIX, _VECTOR)),
+}
+
+
 class PoseStream:
     """Pose spatial sampling as samples arrive; the same outputs as :func:`lfd.pose_spatial_sampling`.
 
@@ -538,10 +544,7 @@ class PoseStream:
                          np.zeros((1, 4)))
         self._single = np.zeros(1), np.zeros((1, n)), np.zeros((1, 4))
         self._grow(_FIRST_ROOM)
-        if "pose" not in _ENTRIES:
-            _ENTRIES["pose"] = _entry(_push_poses, (_VECTOR, _VECTOR, _MATRIX, _MATRIX, _VECTOR, _MATRIX, _MATRIX,
-                                                    _VECTOR, *[_MATRIX] * 5, _VECTOR, _MATRIX, _MATRIX, _VECTOR))
-        self._push = _ENTRIES["pose"]
+        self._push = _entry("pose")
         self.reset()
 
     def _grow(self, rows: int) -> None:
