@@ -67,8 +67,8 @@ def _say(text: str, file=None) -> None:
     """Print one of lfd's own lines whole, flushed, to ``file`` (default: stdout).
 
     On a terminal the line is cleared first: another worker of a sweep may have left its progress bar there, drawn
-    the terminal's full width by tqdm, so that text after it would wrap onto the next line, where that bar's next
-    redraw (a carriage return) overwrites it. The bar draws itself again at its next update."""
+    the terminal's full width by tqdm, and text written after it would be split over two lines or overwritten by
+    that bar's next redraw (a carriage return). The bar draws itself again at its next update."""
     file = sys.stdout if file is None else file
     try:
         terminal = file.isatty()
