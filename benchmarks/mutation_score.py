@@ -234,9 +234,8 @@ MUTANTS = [
     Mutant("progress-bar-with-tqdms-own-lock", PROGRESS_PY,
            'return type("Progress", (tqdm,), {"_lock": threading.RLock()})', "return tqdm",
            ("tests/test_cold_start.py::test_the_bars_of_a_run_and_of_dtan_create_no_multiprocessing_lock",)),
-    Mutant("terminal-line-printed-after-another-bar", "lfd/cli.py",
-           'print(("\\r\\033[K" if terminal else "") + text, file=file, flush=True)',
-           "print(text, file=file, flush=True)", ("tests/test_terminal_lines.py",)),
+    Mutant("terminal-line-printed-after-another-bar", PROGRESS_PY, 'return "\\r\\033[K" if terminal else ""',
+           'return ""', ("tests/test_terminal_lines.py",)),
     Mutant("stream-entries-built-once-for-all", "lfd/online/stream.py", "    if name not in _ENTRIES:\n",
            "    if not _ENTRIES:\n", ("tests/test_online_stream.py",)),
 ]

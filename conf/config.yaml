@@ -13,6 +13,7 @@ defaults:
   - experiment: null
   - optional t2_method_input@_global_: ${t2_inputs}/${align}_${resample}   # that reading's setting for this method
   - override hydra/launcher: local
+  - override hydra/job_logging: lfd   # Hydra's default, its console lines whole beside progress bars (conf/hydra/job_logging/lfd.yaml)
 
 # set by the experiment presets; a column of every metrics row, read by lfd-report
 experiment_id: null

@@ -34,6 +34,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from lfd._progress import say
+
 __all__ = [
     "EXIT_FAILED",
     "EXIT_INTERNAL",
@@ -63,29 +65,15 @@ def _message(error: BaseException) -> str:
     return " ".join(text.split()) or type(error).__name__
 
 
-def _say(text: str, file=None) -> None:
-    """Print one of lfd's own lines whole, flushed, to ``file`` (default: stdout).
-
-    On a terminal the line is cleared first: another worker of a sweep may have left its progress bar there, drawn
-    the terminal's full width by tqdm, and text written after it would be split over two lines or overwritten by
-    that bar's next redraw (a carriage return). The bar draws itself again at its next update."""
-    file = sys.stdout if file is None else file
-    try:
-        terminal = file.isatty()
-    except (AttributeError, ValueError):  # a stream without a descriptor, or closed
-        terminal = False
-    print(("\r\033[K" if terminal else "") + text, file=file, flush=True)
-
-
 def _report_error(program: str, error: BaseException) -> int:
     """Print ``error`` as a user sees it; the exit code it calls for."""
     if _debug():
         traceback.print_exception(error)
     if isinstance(error, USER_ERRORS):
-        _say(f"{program}: {_message(error)}", sys.stderr)
+        say(f"{program}: {_message(error)}", sys.stderr)
         return EXIT_USAGE
     hint = "" if _debug() else " (LFD_DEBUG=1 shows the traceback)"
-    _say(f"{program}: internal error: {type(error).__name__}: {_message(error)}{hint}", sys.stderr)
+    say(f"{program}: internal error: {type(error).__name__}: {_message(error)}{hint}", sys.stderr)
     return EXIT_INTERNAL
 
 
@@ -475,9 +463,9 @@ def _task(config) -> int:
         _SESSION.outcome = code
         return code
     failed = [result.row for result in results if result.row["error"]]
-    _say(f"lfd: {len(results)} group(s), {len(failed)} failed; outputs in {out}")
+    say(f"lfd: {len(results)} group(s), {len(failed)} failed; outputs in {out}")
     for row in failed:
-        _say(f"  group '{row['group']}': {row['error']}", sys.stderr)
+        say(f"  group '{row['group']}': {row['error']}", sys.stderr)
     _SESSION.outcome = EXIT_FAILED if failed else EXIT_OK
     return _SESSION.outcome
 

@@ -1,4 +1,4 @@
-"""lfd's own lines stay whole on a terminal that a sweep's progress bars share.
+"""lfd's own lines and its runs' log lines stay whole on a terminal that a sweep's progress bars share.
 
 The terminal is a real pseudo-terminal, 80 columns wide, and what it shows is read by pyte's VT100 emulator. A
 sweep's workers write to the same terminal, so the bytes of one worker's bar and another's line interleave: here in
@@ -8,6 +8,7 @@ that order, from one process (bytes are bytes), so that the case is the same at 
 from __future__ import annotations
 
 import fcntl
+import logging
 import os
 import pty
 import select
@@ -16,8 +17,7 @@ import termios
 
 import pyte
 
-from lfd._progress import bar
-from lfd.cli import _say
+from lfd._progress import LineHandler, bar, say
 
 WIDTH = 80
 LINE = "lfd: 30 group(s), 0 failed; outputs in /tmp/sweep/2"
@@ -50,7 +50,7 @@ def test_a_line_written_while_another_workers_bar_is_drawn_is_shown_whole_and_th
         steps = iter(bar(range(30), total=30, desc="SS/DBA", file=terminal, mininterval=0, unit="group"))
         for _ in range(5):  # the other worker's bar, drawn across the terminal, its line not ended
             next(steps)
-        _say(LINE, terminal)
+        say(LINE, terminal)
         for _ in steps:  # its next updates, each a carriage return and the bar, then its last state and a newline
             pass
         terminal.flush()
@@ -61,8 +61,49 @@ def test_a_line_written_while_another_workers_bar_is_drawn_is_shown_whole_and_th
     assert after.startswith("SS/DBA: 100%") and "30/30" in after, shown
 
 
-def test_the_line_written_to_a_file_or_pipe_is_the_text_alone(tmp_path):
+def test_a_log_record_written_while_a_bar_is_drawn_is_shown_whole():
+    terminal, reader = _terminal()
+    logger = logging.getLogger("lfd.test_terminal_lines")
+    handler = LineHandler(terminal)
+    handler.setFormatter(logging.Formatter("[%(name)s][%(levelname)s] - %(message)s"))
+    logger.addHandler(handler)
+    logger.propagate = False
+    try:
+        with terminal:
+            steps = iter(bar(range(30), total=30, desc="SS/DBA", file=terminal, mininterval=0, unit="group"))
+            for _ in range(5):  # this process's own bar (a run's), its line not ended
+                next(steps)
+            logger.warning("dba did not converge within 30 iterations")
+            for _ in steps:
+                pass
+            terminal.flush()
+            shown = _shown(reader)
+    finally:
+        logger.removeHandler(handler)
+        os.close(reader)
+    record = "[lfd.test_terminal_lines][WARNING] - dba did not converge within 30 iterations"
+    assert record in shown, shown
+    assert shown[shown.index(record) + 1].startswith("SS/DBA: 100%"), shown
+
+
+def test_the_line_and_the_record_written_to_a_file_are_the_text_alone(tmp_path):
     path = tmp_path / "out.txt"
     with path.open("w") as file:
-        _say(LINE, file)
-    assert path.read_bytes() == (LINE + "\n").encode()
+        say(LINE, file)
+        handler = LineHandler(file)
+        handler.emit(logging.LogRecord("lfd", logging.WARNING, __file__, 1, "a record", None, None))
+        handler.flush()
+    assert path.read_bytes() == (LINE + "\na record\n").encode()
+
+
+def test_a_run_logs_to_the_console_through_the_line_handler_and_to_its_file():
+    from hydra import compose, initialize_config_dir
+
+    from lfd.cli import conf_dir
+
+    with initialize_config_dir(config_dir=str(conf_dir()), version_base=None):
+        config = compose("config", return_hydra_config=True)
+    handlers = config.hydra.job_logging.handlers
+    assert handlers.console["class"] == "lfd._progress.LineHandler"
+    assert handlers.file["class"] == "logging.FileHandler"
+    assert list(config.hydra.job_logging.root.handlers) == ["console", "file"]
