@@ -16,7 +16,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from lfd.metrics._kernel import _pair
+from lfd.metrics._kernel import _pair, _pair_costs
 
 __all__ = ["dtw_path"]
 
@@ -52,18 +52,6 @@ def dtw_path(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 @numba.njit(cache=True, nogil=True)
-def _squared_distances(a, i, b_t, out):  # pragma: no cover - compiled
-    """``out[j] = |a[i] - b[j]|^2``, summed over the dimensions in order (as tslearn does), with ``b_t`` = b
-    transposed, (n_dims, n_b): the loop over j runs on contiguous memory and vectorizes."""
-    out[:] = 0.0
-    for k in range(b_t.shape[0]):
-        a_ik = a[i, k]
-        for j in range(b_t.shape[1]):
-            diff = a_ik - b_t[k, j]
-            out[j] += diff * diff
-
-
-@numba.njit(cache=True, nogil=True)
 def _pack(row, choices, i):  # pragma: no cover - compiled
     """Row ``i`` of the 2-bit choices from one code a cell (``row``, zero-padded to a multiple of 4)."""
     for q in range(choices.shape[1]):
@@ -92,12 +80,12 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
     choices = np.empty((n_a, n_bytes), dtype=np.uint8)
     previous = np.full(n_b + 1, np.inf)  # accumulated costs of the last finished row, previous[j + 1] for column j
     previous[0] = 0.0
-    dist_0, dist_1 = np.empty(n_b), np.empty(n_b)
+    dist = np.empty((2, n_b))  # the squared distances of the two rows in hand (:func:`_pair_costs`)
+    dist_0, dist_1 = dist[0], dist[1]
     row_0, row_1 = np.zeros(4 * n_bytes, dtype=np.uint8), np.zeros(4 * n_bytes, dtype=np.uint8)
     i = 0
     while i + 1 < n_a:
-        _squared_distances(a, i, b_t, dist_0)
-        _squared_distances(a, i + 1, b_t, dist_1)
+        _pair_costs(a, i, 2, b_t, None, None, 0.0, dist)
         left_0, left_1, diag = np.inf, np.inf, previous[0]
         for j in range(n_b):
             up = previous[j + 1]
@@ -111,7 +99,7 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
         previous[0] = np.inf
         i += 2
     if i < n_a:  # the last row of an odd count
-        _squared_distances(a, i, b_t, dist_0)
+        _pair_costs(a, i, 1, b_t, None, None, 0.0, dist)
         left_0, diag = np.inf, previous[0]
         for j in range(n_b):
             up = previous[j + 1]
