@@ -23,64 +23,56 @@ WIDTH = 80
 LINE = "lfd: 30 group(s), 0 failed; outputs in /tmp/sweep/2"
 
 
-def _terminal():
-    """An 80-column pseudo-terminal: (the file that writes to it, the descriptor that reads what it shows)."""
+def _beside_a_bar(write) -> list[str]:
+    """What an 80-column pseudo-terminal shows after a 30-step bar is drawn 5 steps (its line not ended), then
+    ``write(terminal)`` runs, then the bar goes on (each update a carriage return and the bar) to its last state and
+    a newline. The lines are read by pyte's emulator while the writing end is open (reading a pseudo-terminal whose
+    every writer has closed fails)."""
     reader, writer = pty.openpty()
     fcntl.ioctl(writer, termios.TIOCSWINSZ, struct.pack("HHHH", 40, WIDTH, 0, 0))
-    return os.fdopen(writer, "w"), reader
-
-
-def _shown(reader: int) -> list[str]:
-    """The terminal's lines, as the emulator shows them after every byte written so far (read while the writing end
-    is open: reading a pseudo-terminal whose every writer has closed fails)."""
-    data = b""
-    while select.select([reader], [], [], 0.2)[0]:
-        chunk = os.read(reader, 65536)
-        if not chunk:
-            break
-        data += chunk
+    try:
+        with os.fdopen(writer, "w") as terminal:
+            steps = iter(bar(range(30), total=30, desc="SS/DBA", file=terminal, mininterval=0, unit="group"))
+            for _ in range(5):
+                next(steps)
+            write(terminal)
+            for _ in steps:
+                pass
+            terminal.flush()
+            data = b""
+            while select.select([reader], [], [], 0.2)[0]:
+                chunk = os.read(reader, 65536)
+                if not chunk:
+                    break
+                data += chunk
+    finally:
+        os.close(reader)
     screen = pyte.Screen(WIDTH, 40)
     pyte.ByteStream(screen).feed(data)
     return [line.rstrip() for line in screen.display]
 
 
 def test_a_line_written_while_another_workers_bar_is_drawn_is_shown_whole_and_the_bar_goes_on():
-    terminal, reader = _terminal()
-    with terminal:
-        steps = iter(bar(range(30), total=30, desc="SS/DBA", file=terminal, mininterval=0, unit="group"))
-        for _ in range(5):  # the other worker's bar, drawn across the terminal, its line not ended
-            next(steps)
-        say(LINE, terminal)
-        for _ in steps:  # its next updates, each a carriage return and the bar, then its last state and a newline
-            pass
-        terminal.flush()
-        shown = _shown(reader)
-    os.close(reader)
+    shown = _beside_a_bar(lambda terminal: say(LINE, terminal))  # the bar is another worker's
     assert LINE in shown, shown
     after = shown[shown.index(LINE) + 1]
     assert after.startswith("SS/DBA: 100%") and "30/30" in after, shown
 
 
 def test_a_log_record_written_while_a_bar_is_drawn_is_shown_whole():
-    terminal, reader = _terminal()
     logger = logging.getLogger("lfd.test_terminal_lines")
-    handler = LineHandler(terminal)
-    handler.setFormatter(logging.Formatter("[%(name)s][%(levelname)s] - %(message)s"))
-    logger.addHandler(handler)
     logger.propagate = False
-    try:
-        with terminal:
-            steps = iter(bar(range(30), total=30, desc="SS/DBA", file=terminal, mininterval=0, unit="group"))
-            for _ in range(5):  # this process's own bar (a run's), its line not ended
-                next(steps)
+
+    def log(terminal) -> None:  # the bar is this process's own (a run's)
+        handler = LineHandler(terminal)
+        handler.setFormatter(logging.Formatter("[%(name)s][%(levelname)s] - %(message)s"))
+        logger.addHandler(handler)
+        try:
             logger.warning("dba did not converge within 30 iterations")
-            for _ in steps:
-                pass
-            terminal.flush()
-            shown = _shown(reader)
-    finally:
-        logger.removeHandler(handler)
-        os.close(reader)
+        finally:
+            logger.removeHandler(handler)
+
+    shown = _beside_a_bar(log)
     record = "[lfd.test_terminal_lines][WARNING] - dba did not converge within 30 iterations"
     assert record in shown, shown
     assert shown[shown.index(record) + 1].startswith("SS/DBA: 100%"), shown
