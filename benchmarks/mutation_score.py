@@ -85,6 +85,7 @@ SPATIAL, DELTA_PY, RESAMPLE = "lfd/sampling/spatial.py", "lfd/sampling/delta.py"
 POSE_PY, SS_KERNEL = "lfd/sampling/pose.py", "lfd/sampling/_kernel.py"
 GRID_PY, GEOMETRY, SYNCHRONY = "lfd/align/_grid.py", "lfd/metrics/geometry.py", "lfd/metrics/synchrony.py"
 METRICS_KERNEL, SPECTRAL, MIXTURE = "lfd/metrics/_kernel.py", "lfd/metrics/_spectral.py", "lfd/align/_mixture.py"
+DTW_PY, DTW_PATH = "lfd/metrics/dtw.py", ("tests/test_dtw_kernels.py",)
 GMR_PY, DTWGI_PY, CPAB_PY = "lfd/align/gmr.py", "lfd/align/dtwgi.py", "lfd/align/dtan/cpab.py"
 FLOW_PY = "lfd/align/dtan/_flow_kernel.py"
 POOL_PY, RESAMPLE_PY = "lfd/align/dtan/_pool_kernel.py", "lfd/align/dtan/_resample_kernel.py"
@@ -154,6 +155,9 @@ MUTANTS = [
            "left_0 = cost_0[j] + min(up, left_0)", METRICS),
     Mutant("dtw-block-row-takes-the-wrong-diagonal", METRICS_KERNEL, "cell_2 = cost_2[j] + min(cell_1, left_2, left_1)",
            "cell_2 = cost_2[j] + min(cell_1, left_2, left_0)", METRICS),
+    Mutant("dtw-path-diagonal-start-not-cleared", DTW_PY, "        current[lo] = np.inf", "        pass", DTW_PATH),
+    Mutant("dtw-path-tie-prefers-the-step-in-a", DTW_PY, "up_wins = up[q] < diag[q]", "up_wins = up[q] <= diag[q]",
+           DTW_PATH),
     Mutant("synchrony-mask-one-side", SYNCHRONY, "(np.ptp(x, axis=2) > 0.0) & (np.ptp(y, axis=2) > 0.0)",
            "(np.ptp(x, axis=2) > 0.0)", METRICS),
     Mutant("l2-squared", SYNCHRONY, "return float(np.linalg.norm(a - b, axis=1).sum())",

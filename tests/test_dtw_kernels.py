@@ -48,7 +48,8 @@ def test_dtw_path_equals_tslearn_ties_included(pair):
 
 @pytest.mark.parametrize(("n_a", "n_b"), [(1, 1), (1, 9), (9, 1), (301, 257), (256, 300)])
 def test_dtw_path_equals_tslearn_on_random_walks(n_a, n_b):
-    """Rows of odd and even count (the kernel makes two at a time), choice rows of whole and partial bytes."""
+    """One cell, one row, one column, and curves longer either way: anti-diagonals that grow, run full and shrink,
+    their choices filling whole and partial bytes."""
     rng = np.random.default_rng(n_a + n_b)
     a, b = np.cumsum(rng.standard_normal((n_a, 3)), axis=0), np.cumsum(rng.standard_normal((n_b, 3)), axis=0)
     path, cost = dtw_path(a, b)

@@ -1,8 +1,9 @@
 """The DTW warping path between two sampled curves and its cost, in memory that long recordings afford.
 
 :func:`dtw_path` is ``tslearn.metrics.dtw_path`` (the same path, ties included, and the same cost; tested) in a
-kernel compiled once and cached on disk: the accumulated costs are kept one row at a time and the choice made at
-each cell is stored in 2 bits, so two 10k-sample recordings take 25 MB instead of tslearn's 0.8 GB matrix. The path
+kernel compiled once and cached on disk: the accumulated costs are kept two anti-diagonals at a time (the cells
+of one anti-diagonal do not depend on each other, so each is computed in vector instructions) and the choice made
+at each cell is stored in 2 bits, so two 10k-sample recordings take 25 MB instead of tslearn's 0.8 GB matrix. The path
 is read back from the end along the stored choices. The aligners (DBA, soft-DTW, DTW-GI, DTW/GMR) take their paths
 from here.
 
@@ -16,7 +17,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from lfd.metrics._kernel import _pair, _pair_costs
+from lfd.metrics._kernel import _pair
 
 __all__ = ["dtw_path"]
 
@@ -44,7 +45,8 @@ def dtw_path(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
 
     Notes
     -----
-    O(n_a n_b) time, ``n_a n_b / 4`` bytes for the choices and O(n_b) floats for the costs.
+    O(n_a n_b) time, about ``n_a n_b / 4`` bytes for the choices and O(n_a + n_b) numbers for the costs and
+    the diagonals' offsets.
     """
     a, b = _pair(a, b, "dtw_path")
     path, cost = _dtw_path(np.ascontiguousarray(a), np.ascontiguousarray(b))
@@ -52,62 +54,59 @@ def dtw_path(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, float]:
 
 
 @numba.njit(cache=True, nogil=True)
-def _pack(row, choices, i):  # pragma: no cover - compiled
-    """Row ``i`` of the 2-bit choices from one code a cell (``row``, zero-padded to a multiple of 4)."""
-    for q in range(choices.shape[1]):
-        choices[i, q] = row[4 * q] | (row[4 * q + 1] << 2) | (row[4 * q + 2] << 4) | (row[4 * q + 3] << 6)
-
-
-@numba.njit(cache=True, nogil=True)
-def _step(diag, up, left, dist):  # pragma: no cover - compiled
-    """One cell: its accumulated cost ``dist + min(diag, up, left)`` and the code of the first minimum in that order
-    (tslearn's argmin). Written as selects, not branches."""
-    up_wins = up < diag
-    best = up if up_wins else diag
-    left_wins = left < best
-    best = left if left_wins else best
-    code = np.uint8(_LEFT) if left_wins else np.uint8(up_wins)  # _UP is 1, _DIAG 0; one select (nested: 4x slower)
-    return dist + best, code
-
-
-@numba.njit(cache=True, nogil=True)
 def _dtw_path(a, b):  # pragma: no cover - compiled
-    """Forward pass two rows of ``a`` at a time (row i + 1 takes row i's cell as it is made: two independent chains
-    of additions, where one row alone waits on each cell's left neighbour), then the walk back from the end."""
-    n_a, n_b = a.shape[0], b.shape[0]
-    b_t = np.ascontiguousarray(b.T)
-    n_bytes = (n_b + 3) // 4
-    choices = np.empty((n_a, n_bytes), dtype=np.uint8)
-    previous = np.full(n_b + 1, np.inf)  # accumulated costs of the last finished row, previous[j + 1] for column j
-    previous[0] = 0.0
-    dist = np.empty((2, n_b))  # the squared distances of the two rows in hand (:func:`_pair_costs`)
-    dist_0, dist_1 = dist[0], dist[1]
-    row_0, row_1 = np.zeros(4 * n_bytes, dtype=np.uint8), np.zeros(4 * n_bytes, dtype=np.uint8)
-    i = 0
-    while i + 1 < n_a:
-        _pair_costs(a, i, 2, b_t, None, None, 0.0, dist)
-        left_0, left_1, diag = np.inf, np.inf, previous[0]
-        for j in range(n_b):
-            up = previous[j + 1]
-            cell_0, code_0 = _step(diag, up, left_0, dist_0[j])
-            left_1, code_1 = _step(left_0, cell_0, left_1, dist_1[j])
-            row_0[j], row_1[j] = code_0, code_1
-            previous[j + 1] = left_1
-            left_0, diag = cell_0, up
-        _pack(row_0, choices, i)
-        _pack(row_1, choices, i + 1)
-        previous[0] = np.inf
-        i += 2
-    if i < n_a:  # the last row of an odd count
-        _pair_costs(a, i, 1, b_t, None, None, 0.0, dist)
-        left_0, diag = np.inf, previous[0]
-        for j in range(n_b):
-            up = previous[j + 1]
-            left_0, code_0 = _step(diag, up, left_0, dist_0[j])
-            row_0[j] = code_0
-            previous[j + 1] = left_0
-            diag = up
-        _pack(row_0, choices, i)
+    """Forward pass one anti-diagonal ``i + j = d`` at a time, then the walk back from the end.
+
+    The cells of an anti-diagonal depend only on the two before it, not on each other, so each diagonal is a few
+    loops over contiguous memory that compile to vector instructions (a row's cells wait on their left neighbour
+    one by one). ``b`` is stored reversed, so that along a diagonal both curves are read forwards. The accumulated
+    costs of the last two diagonals are kept, indexed by ``i + 1`` (the index before a diagonal's first cell and the
+    one past its last are infinite: no cell there); the start is a virtual cell of cost 0 before (0, 0). The choices of diagonal d fill
+    whole bytes from ``offsets[d]``, one cell in 2 bits, in the order of i. Every cell's cost is the sum and the
+    choice the comparison of the row by row recursion, so the costs and the path are the same, to the bit."""
+    n_a, n_b, n_dims = a.shape[0], b.shape[0], a.shape[1]
+    a_t = np.ascontiguousarray(a.T)
+    b_reversed = np.ascontiguousarray(b[::-1].T)  # b_reversed[k, n_b - 1 - j] = b[j, k]
+    n_diagonals = n_a + n_b - 1
+    offsets = np.empty(n_diagonals, dtype=np.int64)
+    n_bytes = 0
+    for d in range(n_diagonals):
+        offsets[d] = n_bytes
+        n_bytes += (min(d, n_a - 1) - max(0, d - n_b + 1) + 4) // 4
+    choices = np.empty(n_bytes, dtype=np.uint8)
+    before, last, current = np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf)
+    before[0] = 0.0  # the virtual cell (-1, -1): (0, 0) steps from it diagonally
+    dist = np.empty(n_a)
+    codes = np.zeros(4 * ((n_a + 7) // 4), dtype=np.uint8)
+    words = codes.view(np.uint32)  # four codes a word, to pack four cells a byte in one vector loop
+    for d in range(n_diagonals):
+        lo, hi = max(0, d - n_b + 1), min(d, n_a - 1)  # rows of the diagonal's cells (i, d - i)
+        length = hi - lo + 1
+        # views from index 0 up, so that every index is known to be in range: the loops vectorize
+        pair = dist[:length]
+        pair[:] = 0.0
+        for k in range(n_dims):  # |a_i - b_j|^2 summed over the dimensions in order (:func:`_pair_costs`)
+            a_k, b_k = a_t[k, lo : lo + length], b_reversed[k, n_b - 1 - d + lo : n_b - 1 - d + lo + length]
+            for q in range(length):
+                diff = a_k[q] - b_k[q]
+                pair[q] += diff * diff
+        diag, up, left = before[lo : lo + length], last[lo : lo + length], last[lo + 1 : lo + 1 + length]
+        cell, code = current[lo + 1 : lo + 1 + length], codes[:length]
+        for q in range(length):  # the first minimum in the order diagonal, up (a step in a), left (tslearn's argmin)
+            up_wins = up[q] < diag[q]
+            best = up[q] if up_wins else diag[q]
+            left_wins = left[q] < best
+            best = left[q] if left_wins else best
+            cell[q] = pair[q] + best
+            code[q] = np.uint8(_LEFT) if left_wins else np.uint8(up_wins)  # _UP is 1, _DIAG 0
+        codes[length : length + 4] = 0
+        packed = choices[offsets[d] : offsets[d] + (length + 3) // 4]
+        for q in range(packed.shape[0]):
+            word = words[q]
+            packed[q] = np.uint8((word | (word >> 6) | (word >> 12) | (word >> 18)) & 0xFF)
+        current[lo] = np.inf  # no cell (lo - 1, d - lo + 1): the next diagonals read it (the index past the end, hi + 2,
+        # is never written before it is read: it stays infinite)
+        before, last, current = last, current, before
     path = np.empty((n_a + n_b - 1, 2), dtype=np.intp)
     i, j, k = n_a - 1, n_b - 1, n_a + n_b - 2
     path[k, 0], path[k, 1] = i, j
@@ -117,7 +116,9 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
         elif j == 0:
             i -= 1
         else:
-            code = (choices[i, j >> 2] >> (2 * (j & 3))) & 3
+            d = i + j
+            q = i - max(0, d - n_b + 1)
+            code = (choices[offsets[d] + (q >> 2)] >> (2 * (q & 3))) & 3
             if code == _DIAG:
                 i -= 1
                 j -= 1
@@ -127,4 +128,4 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
                 j -= 1
         k -= 1
         path[k, 0], path[k, 1] = i, j
-    return path[k:].copy(), previous[n_b]
+    return path[k:].copy(), last[n_a]
