@@ -28,6 +28,7 @@ runner:
   n_jobs: 1        # groups in parallel processes (keep 1 when the launcher already runs jobs in parallel)
   threads: null    # cap BLAS/OpenMP/torch threads per process (1 in parallel sweeps on few cores)
   progress: true
+  figures: true    # figures/barycenters.png of every run (false: none; lfd-report draws its own from groups/)
 
 hydra:
   help:   # lfd --help (Hydra's own options: lfd --hydra-help)

@@ -413,6 +413,7 @@ def build_pipeline(config, tags: dict | None = None, method: str | None = None):
         n_jobs=config.runner.n_jobs,
         threads=config.runner.threads,
         progress=config.runner.progress,
+        figures=config.runner.get("figures", True),
     )
 
 

@@ -75,6 +75,10 @@ end of this report):
 """
 
 
+#: Added to every sweep: how the jobs run, not what they compute. The report draws every figure from the groups'
+#: saved arrays, so the jobs draw none of their own (``figures/barycenters.png``: 5 s of CPU over the 69 jobs).
+JOB_SETTINGS = ["runner.figures=false"]
+
 #: Rough CPU seconds of a job on this 2-core machine (from the timings of a reproduction), used only to start the
 #: longest jobs first across all experiments: (sweep folder, an override of the job) -> seconds; the largest match
 #: counts, and a job that matches none counts 1 s. Wrong numbers cost wall time, never a result.
@@ -246,7 +250,8 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
         for experiment in sorted(experiments, key=lambda name: -_longest_job(name)):  # the long jobs queued first
             for folder, overrides in SWEEPS.get(experiment, [(experiment, [])]):
                 planner.folder = folder
-                sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, f"hydra.sweep.dir={out / folder}"]
+                sys.argv = ["lfd", "-m", f"experiment={experiment}", *overrides, *JOB_SETTINGS,
+                            f"hydra.sweep.dir={out / folder}"]
                 code = lfd()  # composes the sweep and plans its jobs; their folders are not complete yet
                 if code not in (EXIT_OK, EXIT_FAILED):
                     print(f"reproduce: experiment {experiment} ({folder}) stopped: {code}", file=sys.stderr)

@@ -42,6 +42,7 @@ def test_a_value_that_is_not_a_number_is_refused_by_its_key(value, message):
     ({"n_jobs": -1}, "runner.n_jobs=-1: must be an integer >= 1"),
     ({"n_jobs": 1, "threads": 0}, "runner.threads=0: must be an integer >= 1 or null"),
     ({"n_jobs": 1, "progress": "yes"}, "runner.progress=yes: must be true or false"),
+    ({"n_jobs": 1, "figures": 1}, "runner.figures=1: must be true or false"),
 ])
 def test_runner_values_no_run_could_use_are_refused_by_their_key(runner, message):
     with pytest.raises(ConfigError) as refused:

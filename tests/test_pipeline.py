@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
@@ -64,6 +65,24 @@ def test_runner_chains_stages_and_records_a_failing_group(tmp_path):
     assert (tmp_path / "groups" / "small.npz").exists()
     with Image.open(tmp_path / "figures" / "barycenters.png") as image:  # a PNG that PIL reads, with curves on it
         assert image.format == "PNG" and min(np.asarray(image.convert("L")).ravel()) < 128
+
+
+def test_a_run_without_figures_writes_the_same_tables_and_no_figure(tmp_path):
+    kwargs = dict(load=lambda: _circle_groups()[:2], resample=SpatialResample(0.01), align=Euclidean(), progress=False)
+    Pipeline(**kwargs).run(tmp_path / "drawn")
+    Pipeline(**kwargs, figures=False).run(tmp_path / "bare")
+    assert (tmp_path / "drawn" / "figures" / "barycenters.png").is_file()
+    assert not (tmp_path / "bare" / "figures" / "barycenters.png").exists()
+    states = [json.loads((tmp_path / where / "run.json").read_text()) for where in ("drawn", "bare")]
+    assert [state["state"] for state in states] == ["complete", "complete"]
+    assert [sorted(state["files"]) for state in states] == [sorted(states[0]["files"])] * 2  # the same group files
+    drawn, bare = (pd.read_csv(tmp_path / where / "metrics.csv") for where in ("drawn", "bare"))
+    timed = [column for column in drawn.columns if column.startswith("seconds")]
+    pd.testing.assert_frame_equal(drawn.drop(columns=timed), bare.drop(columns=timed))
+    for group in ("small", "large"):
+        with np.load(tmp_path / "drawn" / "groups" / f"{group}.npz") as a, \
+                np.load(tmp_path / "bare" / "groups" / f"{group}.npz") as b:
+            assert sorted(a) == sorted(b) and all(np.array_equal(a[key], b[key]) for key in a)
 
 
 def test_groups_run_in_parallel_processes_with_the_same_result(tmp_path):

@@ -83,7 +83,8 @@ def check_parameters(config: Any, key: str) -> None:
 def check_runner(config: Any, key: str = "runner") -> None:
     """Refuse a ``runner`` node whose values no run could use (before any file is written).
 
-    ``n_jobs`` must be an integer >= 1, ``threads`` null or an integer >= 1, ``progress`` true or false.
+    ``n_jobs`` must be an integer >= 1, ``threads`` null or an integer >= 1, ``progress`` and ``figures`` true or
+    false.
 
     Raises
     ------
@@ -102,8 +103,9 @@ def check_runner(config: Any, key: str = "runner") -> None:
         if isinstance(value, bool) or not isinstance(value, int) or value < 1:
             shown = "(empty)" if value == "" else value
             raise ConfigError(f"{key}.{name}={shown}: must be an integer >= 1" + (" or null" if nullable else ""))
-    if not isinstance(config.get("progress", True), bool):
-        raise ConfigError(f"{key}.progress={config['progress']}: must be true or false")
+    for name in ("progress", "figures"):
+        if not isinstance(config.get(name, True), bool):
+            raise ConfigError(f"{key}.{name}={config[name]}: must be true or false")
 
 
 def targets(config: Any) -> list[str]:

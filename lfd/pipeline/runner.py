@@ -272,6 +272,10 @@ class Pipeline:
         Cap on BLAS / OpenMP / torch threads per process (1 avoids oversubscription when jobs run in parallel).
     progress : bool
         Show a tqdm progress bar over the groups.
+    figures : bool
+        Draw every group's barycenter over its demos into ``figures/barycenters.png`` at the end of a run with an
+        output folder (matplotlib, about 0.4 s of CPU in a process the first time); False writes no figure (the
+        report draws its own from ``groups/``).
     """
 
     def __init__(
@@ -286,6 +290,7 @@ class Pipeline:
         n_jobs: int = 1,
         threads: int | None = None,
         progress: bool = True,
+        figures: bool = True,
     ) -> None:
         self.load = load
         self.resample = resample
@@ -297,6 +302,7 @@ class Pipeline:
         self.n_jobs = _count(n_jobs, "n_jobs")
         self.threads = None if threads is None else _count(threads, "threads")
         self.progress = bool(progress)
+        self.figures = bool(figures)
 
     @property
     def resample_name(self) -> str:
@@ -433,7 +439,8 @@ class Pipeline:
                         digests[index] = self._save_group(out, files[index], result)
                         self._write_tables(out, names, done, signature, digests)
         if out is not None:
-            self._draw(out, names, files)
+            if self.figures:
+                self._draw(out, names, files)
             self._write_tables(out, names, done, signature, digests, complete=True)
         return [done[index] for index in range(len(groups))]
 
