@@ -146,19 +146,30 @@ def demo_values(table):
     ok = table[table["error"] == ""] if "error" in table else table
     metric_columns = [column for column in METRIC_NAMES if column in ok]
     keys = [column for column in ok.columns if column not in metric_columns and column != "per_demo"]
-    records = []
-    for _, row in ok.iterrows():
-        base = {key: row[key] for key in keys}
-        raw = row.get("per_demo")
+    rows, demos, metrics, values = [], [], [], []  # per value: its row's position in ok, demo, metric, value
+    raws = ok["per_demo"].tolist() if "per_demo" in ok else [None] * len(ok)
+    numbers = {metric: pd.to_numeric(ok[metric], errors="coerce").tolist() for metric in metric_columns}
+    for position, raw in enumerate(raws):
         per_demo = json.loads(raw) if isinstance(raw, str) and raw else {}
         for metric in metric_columns:
             if metric in per_demo:
                 for demo, value in enumerate(per_demo[metric]):
-                    records.append({**base, "demo": demo, "metric": metric,
-                                    "value": np.nan if value is None else float(value)})
-            elif np.isfinite(pd.to_numeric(row[metric], errors="coerce")):
-                records.append({**base, "demo": np.nan, "metric": metric, "value": float(row[metric])})
-    return pd.DataFrame(records, columns=[*keys, "demo", "metric", "value"])
+                    rows.append(position)
+                    demos.append(demo)
+                    metrics.append(metric)
+                    values.append(np.nan if value is None else float(value))
+            elif np.isfinite(numbers[metric][position]):
+                rows.append(position)
+                demos.append(np.nan)
+                metrics.append(metric)
+                values.append(float(numbers[metric][position]))
+    names = [*keys, "demo", "metric", "value"]
+    if not rows:
+        return pd.DataFrame([], columns=names)
+    # each column typed from its values as pandas types a frame of one dict a value, without building the dicts
+    columns = {key: pd.Series(ok[key].to_numpy()[rows]) if ok[key].dtype != object
+               else pd.Series(ok[key].to_numpy()[rows]).infer_objects() for key in keys}
+    return pd.DataFrame({**columns, "demo": pd.Series(demos), "metric": metrics, "value": values}, columns=names)
 
 
 def spread(values) -> tuple[float, float, int]:
