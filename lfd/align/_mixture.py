@@ -492,32 +492,43 @@ def _scatter(Xt, resp, means):  # pragma: no cover - compiled
     ``(resp[:, k] * diff.T) @ diff``, the upper triangle's products ``(r diff_i) diff_j`` (i <= j) mirrored below,
     summed over the rows in :data:`LANES` running sums, those added in order, then the last rows.
 
+    The rows go by blocks of :data:`CHUNK` (whole blocks of LANES): each component's ``diff`` and ``r diff`` of the
+    block first, one flat array each (feature i at ``i * CHUNK``), then each product's running sums, held in one flat
+    array too (``lanes[k, i, j, lane]`` at ``((k d + i) d + j) LANES + lane``): flat indices into arrays made here
+    compile to plain address arithmetic, a quarter faster than the same sums through 2-D and 4-D views.
+
     Parameters: ``Xt`` (d, n) the rows transposed, ``resp`` (K, n), ``means`` (K, d).
     """
     n_features, n_samples = Xt.shape
     n_components = means.shape[0]
-    lanes = np.zeros((n_components, n_features, n_features, LANES))
-    diff = np.empty((n_features, LANES))
-    weighted = np.empty((n_features, LANES))
+    lanes = np.zeros(n_components * n_features * n_features * LANES)
+    diff = np.empty(n_features * CHUNK)
+    weighted = np.empty(n_features * CHUNK)
     whole = n_samples - n_samples % LANES
-    for block in range(0, whole, LANES):
+    for start in range(0, whole, CHUNK):
+        size = min(CHUNK, whole - start)
         for k in range(n_components):
+            r = resp[k, start : start + size]
             for i in range(n_features):
-                mean = means[k, i]
-                for lane in range(LANES):
-                    diff[i, lane] = Xt[i, block + lane] - mean
-                    weighted[i, lane] = resp[k, block + lane] * diff[i, lane]
+                x, mean, at = Xt[i, start : start + size], means[k, i], i * CHUNK
+                for q in range(size):
+                    value = x[q] - mean
+                    diff[at + q] = value
+                    weighted[at + q] = r[q] * value
             for i in range(n_features):
                 for j in range(i, n_features):
-                    for lane in range(LANES):
-                        lanes[k, i, j, lane] += weighted[i, lane] * diff[j, lane]
+                    at, w_i, d_j = ((k * n_features + i) * n_features + j) * LANES, i * CHUNK, j * CHUNK
+                    for block in range(0, size, LANES):
+                        for lane in range(LANES):
+                            lanes[at + lane] += weighted[w_i + block + lane] * diff[d_j + block + lane]
     out = np.empty((n_components, n_features, n_features))
     for k in range(n_components):
         for i in range(n_features):
             for j in range(i, n_features):
+                at = ((k * n_features + i) * n_features + j) * LANES
                 total = 0.0
                 for lane in range(LANES):
-                    total += lanes[k, i, j, lane]
+                    total += lanes[at + lane]
                 for n in range(whole, n_samples):
                     total += (resp[k, n] * (Xt[i, n] - means[k, i])) * (Xt[j, n] - means[k, j])
                 out[k, i, j] = total
