@@ -92,6 +92,7 @@ POOL_PY, RESAMPLE_PY = "lfd/align/dtan/_pool_kernel.py", "lfd/align/dtan/_resamp
 DTAN_POOL, DTAN_RESAMPLE = ("tests/test_dtan_pool.py",), ("tests/test_dtan_resample_kernel.py",)
 EXPORT_PY, RUNNER_PY = "lfd/lerobot/frames.py", "lfd/pipeline/runner.py"
 PROGRESS_PY, TABLE = "lfd/_progress.py", ("tests/test_metrics_table.py",)
+MARKDOWN_PY, PARALLEL_REPORT = "lfd/report/markdown.py", ("tests/test_report_parallel.py",)
 
 MUTANTS = [
     # --- spatial sampling
@@ -158,6 +159,12 @@ MUTANTS = [
     Mutant("dtw-path-diagonal-start-not-cleared", DTW_PY, "        current[lo] = np.inf", "        pass", DTW_PATH),
     Mutant("dtw-path-tie-prefers-the-step-in-a", DTW_PY, "up_wins = up[q] < diag[q]", "up_wins = up[q] <= diag[q]",
            DTW_PATH),
+    Mutant("parallel-report-keeps-figures-named-alike", MARKDOWN_PY,
+           "        if len(set(names)) < len(names) or set(names) & saver.saved:", "        if False:",
+           PARALLEL_REPORT),
+    Mutant("parallel-report-sections-out-of-order", MARKDOWN_PY,
+           "zip(self.experiments, done, strict=True)})", "zip(self.experiments, done[::-1], strict=True)})",
+           PARALLEL_REPORT),
     Mutant("synchrony-mask-one-side", SYNCHRONY, "(np.ptp(x, axis=2) > 0.0) & (np.ptp(y, axis=2) > 0.0)",
            "(np.ptp(x, axis=2) > 0.0)", METRICS),
     Mutant("l2-squared", SYNCHRONY, "return float(np.linalg.norm(a - b, axis=1).sum())",

@@ -338,7 +338,8 @@ def main() -> None:
         NOTES,
     ]
     report = write_report(out, out=arguments.docs or out, title="lfd: reproduction of the paper's comparisons",
-                          preamble="\n".join(lines), filename="reproduction.md" if arguments.docs else "report.md")
+                          preamble="\n".join(lines), filename="reproduction.md" if arguments.docs else "report.md",
+                          parallel=True)
     print(f"reproduce: {total:.0f} s in all; report in {report}")
 
 

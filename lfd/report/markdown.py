@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import re
+import shutil
 from pathlib import Path
 
 from lfd.report import generic, paper
@@ -27,10 +28,10 @@ __all__ = ["write_report"]
 
 
 class _Figures:
-    """Saves figures under ``out/figures`` and hands back their Markdown links."""
+    """Saves figures into ``folder`` and hands back their Markdown links (``figures/<name>.png``)."""
 
-    def __init__(self, out: Path) -> None:
-        self.folder = out / "figures"
+    def __init__(self, folder: Path) -> None:
+        self.folder = folder
         self.folder.mkdir(parents=True, exist_ok=True)
         self.saved: set[str] = set()
 
@@ -49,7 +50,7 @@ class _Figures:
 
 def write_report(
     path: str | Path, out: str | Path | None = None, title: str = "lfd report", preamble: str = "",
-    filename: str = "report.md",
+    filename: str = "report.md", parallel: bool = False,
 ) -> Path:
     """Write ``report.md`` and ``figures/`` for the runs under ``path``.
 
@@ -65,6 +66,12 @@ def write_report(
         Markdown put under the heading (e.g. how the runs were made and how long they took).
     filename : str
         Name of the Markdown file in ``out``.
+    parallel : bool
+        Build the experiments' sections in two other processes, one section a task, while this one writes the
+        fidelity summary and the comparison files (the helpers are spawned: about 1.5 s of CPU each to start, worth
+        it for a report of many experiments, such as the reproduction's). The same report and figures, to the
+        byte: the sections do not depend on each other, and should two of them name a figure alike (which the
+        serial order would number), every section is built again here, in order.
 
     Returns
     -------
@@ -72,17 +79,31 @@ def write_report(
         The report file.
     """
     root = Path(path)
+    out = Path(out) if out is not None else root
+    helper = _Helper() if parallel else None
+    try:
+        return _write(root, out, title, preamble, filename, helper)
+    finally:
+        if helper is not None:
+            helper.close()
+
+
+def _write(root: Path, out: Path, title: str, preamble: str, filename: str, helper: _Helper | None) -> Path:
     table = read_runs(root)
     status = table.attrs["completeness"]
-    out = Path(out) if out is not None else root
     out.mkdir(parents=True, exist_ok=True)
-    saver = _Figures(out)
+    saver = _Figures(out / "figures")
     failed = table[table["error"] != ""]
+    experiments = table["experiment"].fillna("").astype(str)
+    found = list(dict.fromkeys(experiments))
+    order = [name for name in SECTIONS if name in found] + [name for name in found if name not in SECTIONS]
+    parts = {experiment: table[experiments == experiment] for experiment in order}
+    elsewhere = helper.start(order, parts, out / "figures" / ".helper", root) if helper else None
     values = demo_values(table)
     of_paper = bool(set(table["experiment"].dropna().astype(str)) & set(paper.PAPER_EXPERIMENTS))
     lines = [f"# {title}", ""]
     if of_paper:
-        t2_groups = expected_groups(table, "t2") if "t2" in set(table["experiment"].dropna().astype(str)) else None
+        t2_groups = expected_groups(table, "t2") if "t2" in found else None
         lines += ["## Fidelity to the paper", "", paper.fidelity(values, t2_groups), ""]
         paper.write_comparisons(values, out, t2_groups)
     lines += [preamble, "" if preamble else "",
@@ -93,21 +114,84 @@ def write_report(
                   markdown_table(["experiment", "pipeline", "group", "error"],
                                  [[row["experiment"], row["label"], row["group"], str(row["error"]).replace("|", "/")[:300]]
                                   for _, row in failed.iterrows()]), ""]
-    experiments = table["experiment"].fillna("").astype(str)
-    found = list(dict.fromkeys(experiments))
-    for experiment in [name for name in SECTIONS if name in found] + [name for name in found if name not in SECTIONS]:
-        part = table[experiments == experiment]
-        heading, section = SECTIONS.get(experiment, (f"Runs{' of ' + experiment if experiment else ''}", None))
-        lines += [f"## {heading}", ""]
-        try:
-            lines.append(section(part, saver, root) if section else generic.section(part, saver, root, experiment or "run"))
-        except Exception as error:  # noqa: BLE001 - one broken section must not lose the others
-            if os.environ.get("LFD_REPORT_STRICT"):  # the test suite: a broken section fails it
-                raise
-            lines.append(f"(this section could not be built: {type(error).__name__}: {error})")
-        lines.append("")
+    texts = {experiment: _section(experiment, parts[experiment], saver, root)
+             for experiment in order if elsewhere is None or experiment not in elsewhere.experiments}
+    if elsewhere is not None and not elsewhere.merge_into(saver, texts):
+        for name in saver.saved:  # two sections named a figure alike: all of them again, in order
+            (saver.folder / f"{name}.png").unlink()
+        saver = _Figures(out / "figures")
+        texts = {experiment: _section(experiment, parts[experiment], saver, root) for experiment in order}
+    for experiment in order:
+        heading = SECTIONS.get(experiment, (f"Runs{' of ' + experiment if experiment else ''}", None))[0]
+        lines += [f"## {heading}", "", texts[experiment], ""]
     if of_paper:
         lines += ["## Deviations from the paper that remain, and why", "", paper.deviations(table, values)]
     report = out / filename
     report.write_text("\n".join(lines))
     return report
+
+
+def _section(experiment: str, part, saver: _Figures, root: Path) -> str:
+    """One experiment's section (:data:`SECTIONS`, else the generic summary); a section that fails says so."""
+    section = SECTIONS.get(experiment, (None, None))[1]
+    try:
+        return section(part, saver, root) if section else generic.section(part, saver, root, experiment or "run")
+    except Exception as error:  # noqa: BLE001 - one broken section must not lose the others
+        if os.environ.get("LFD_REPORT_STRICT"):  # the test suite: a broken section fails it
+            raise
+        return f"(this section could not be built: {type(error).__name__}: {error})"
+
+
+def _section_elsewhere(experiment: str, part, folder: Path, root: Path) -> tuple[str, list[str]]:
+    """In a helper process: the section's text and the names of the figures it saved into ``folder``."""
+    saver = _Figures(folder)
+    return _section(experiment, part, saver, root), sorted(saver.saved)
+
+
+class _Helper:
+    """The two processes of a parallel report, spawned at once so that they import while this one reads the runs."""
+
+    def __init__(self) -> None:
+        import importlib
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        self.pool = ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn"))
+        for _ in range(2):
+            self.pool.submit(importlib.import_module, "lfd.report.sections")
+
+    def start(self, experiments: list[str], parts: dict, folder: Path, root: Path) -> _Elsewhere:
+        """Every section of ``experiments`` as a task, each saving its figures in a folder of its own below
+        ``folder``."""
+        if folder.exists():
+            shutil.rmtree(folder)
+        folders = [folder / str(number) for number in range(len(experiments))]
+        futures = [self.pool.submit(_section_elsewhere, experiment, parts[experiment], where, root)
+                   for experiment, where in zip(experiments, folders, strict=True)]
+        return _Elsewhere(experiments, folder, folders, futures)
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+class _Elsewhere:
+    """The sections the helpers build: their texts and figures once :meth:`merge_into` has them."""
+
+    def __init__(self, experiments: list[str], folder: Path, folders: list[Path], futures: list) -> None:
+        self.experiments, self.folder, self.folders, self.futures = experiments, folder, folders, futures
+
+    def merge_into(self, saver: _Figures, texts: dict[str, str]) -> bool:
+        """Add the sections to ``texts`` in order and move their figures beside ``saver``'s; False (nothing moved)
+        when two sections saved a figure of one name."""
+        done = [future.result() for future in self.futures]
+        names = [name for _, taken in done for name in taken]
+        if len(set(names)) < len(names) or set(names) & saver.saved:
+            shutil.rmtree(self.folder)
+            return False
+        for where, (_, taken) in zip(self.folders, done, strict=True):
+            for name in taken:
+                (where / f"{name}.png").replace(saver.folder / f"{name}.png")
+                saver.saved.add(name)
+        shutil.rmtree(self.folder)
+        texts.update({experiment: text for experiment, (text, _) in zip(self.experiments, done, strict=True)})
+        return True
