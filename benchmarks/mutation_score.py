@@ -214,8 +214,8 @@ MUTANTS = [
            "return origin * ib - step * step * ratio, ib", CPAB),
     # the compiled CPU pooling + ReLU and resampling of the DTAN net (lfd/align/dtan/_pool_kernel.py,
     # _resample_kernel.py), against torch's own operations
-    Mutant("pool-tie-takes-last-maximum", POOL_PY, "if value > best[k] or math.isnan(value):",
-           "if value >= best[k] or math.isnan(value):", DTAN_POOL),
+    Mutant("pool-tie-takes-last-maximum", POOL_PY, "take = (value > top) | (value != value)",
+           "take = (value >= top) | (value != value)", DTAN_POOL),
     Mutant("pool-gradient-through-clamped-zero", POOL_PY, "if out[i, j, k] > 0.0 or math.isnan(out[i, j, k]):",
            "if out[i, j, k] >= 0.0 or math.isnan(out[i, j, k]):", DTAN_POOL),
     Mutant("resample-gradient-kept-outside-the-clamp", RESAMPLE_PY,

@@ -31,17 +31,18 @@ def pool_relu_forward(signals, kernel, stride):  # pragma: no cover - compiled
         for j in range(n_channels):
             row, best, where = signals[i, j], out[i, j], indices[i, j]
             # torch starts each window at -inf and takes a sample that is greater or NaN: its first sample always
-            # (kept at -inf when it is -inf); the offsets run outermost so that the loop over windows vectorizes
+            # (kept at -inf when it is -inf). The window's maximum and its index stay in registers, and each sample
+            # is taken by a select, not a branch (random signs mispredict half the branches)
             for k in range(n_windows):
-                best[k], where[k] = row[k * stride], k * stride
-            for m in range(1, kernel):
-                for k in range(n_windows):
-                    value = row[k * stride + m]
-                    if value > best[k] or math.isnan(value):
-                        best[k], where[k] = value, k * stride + m
-            for k in range(n_windows):
-                if best[k] < 0.0:
-                    best[k] = 0.0
+                start = k * stride
+                top, at = row[start], start
+                for m in range(1, kernel):
+                    value = row[start + m]
+                    take = (value > top) | (value != value)
+                    top = value if take else top
+                    at = start + m if take else at
+                best[k] = 0.0 if top < 0.0 else top
+                where[k] = at
     return out, indices
 
 
