@@ -1,5 +1,5 @@
 """What the distances between two sampled curves share: the checks of two point sets, the compiled directed
-Hausdorff distance and the compiled DTW recursion (position and pose costs), read by :mod:`lfd.metrics.geometry`,
+Hausdorff distance and the compiled DTW recursion along anti-diagonals (position and pose costs), read by :mod:`lfd.metrics.geometry`,
 :mod:`lfd.metrics.dtw` and :mod:`lfd.metrics.orientation`.
 """
 
@@ -60,69 +60,70 @@ def _directed_hausdorff_squared(a, b):  # pragma: no cover - compiled
     return largest
 
 
-#: Rows of ``a`` the DTW recursion advances together (:func:`_dtw_score`).
-ROWS = 4
+@numba.njit(cache=True, nogil=True, inline="always")
+def _diagonal(n_a, n_b, d):  # pragma: no cover - compiled
+    """The rows ``lo .. lo + length - 1`` of the cells ``(i, d - i)`` of anti-diagonal ``d``."""
+    lo = max(0, d - n_b + 1)
+    return lo, min(d, n_a - 1) - lo + 1
 
 
-@numba.njit(cache=True, nogil=True)
-def _pair_costs(a, i, rows, b_t, q_a, q_b, lam, cost):  # pragma: no cover - compiled
-    """``cost[r, j]`` for rows ``i .. i + rows - 1`` of ``a``: ``|a_i - b_j|^2`` summed over the dimensions in order,
-    plus ``(lam * angle(q_a_i, q_b_j))^2`` when orientations are given; ``b_t`` is b transposed, (n_dims, n_b), so the
-    loop over j runs on contiguous memory."""
-    n_dims, n_b = b_t.shape
-    for r in range(rows):
-        row = cost[r]
-        row[:n_b] = 0.0
-        for k in range(n_dims):
-            a_k = a[i + r, k]
-            for j in range(n_b):
-                diff = a_k - b_t[k, j]
-                row[j] += diff * diff
-        if q_a is not None:
-            for j in range(n_b):
-                turn = lam * _angle(q_a, i + r, q_b, j)
-                row[j] += turn * turn
+@numba.njit(cache=True, nogil=True, inline="always")
+def _diagonal_costs(a_t, b_reversed, q_a, q_b, lam, d, lo, cost):  # pragma: no cover - compiled
+    """``cost[q]`` for the cells ``(lo + q, d - lo - q)`` of anti-diagonal ``d`` (``q < len(cost)``): the pair cost,
+    ``|a_i - b_j|^2`` summed over the dimensions in order from 0, plus ``(lam * angle(q_a_i, q_b_j))^2`` when
+    orientations are given. ``a_t`` is a transposed, ``b_reversed`` b transposed with its columns reversed
+    (``b_reversed[k, n_b - 1 - j] = b[j, k]``), so that both are read forwards along the diagonal; views from index 0,
+    so that every index is known to be in range and the loops vectorize."""
+    n_dims, n_b = b_reversed.shape
+    length = cost.shape[0]
+    cost[:] = 0.0
+    first = n_b - 1 - d + lo
+    for k in range(n_dims):
+        a_k, b_k = a_t[k, lo : lo + length], b_reversed[k, first : first + length]
+        for q in range(length):
+            diff = a_k[q] - b_k[q]
+            cost[q] += diff * diff
+    if q_a is not None:
+        for q in range(length):
+            turn = lam * _angle(q_a, lo + q, q_b, d - lo - q)
+            cost[q] += turn * turn
+
+
+@numba.njit(cache=True, nogil=True, inline="always")
+def _reversed_t(b):  # pragma: no cover - compiled
+    """b transposed, its columns reversed: ``out[k, n_b - 1 - j] = b[j, k]`` (:func:`_diagonal_costs`)."""
+    return np.ascontiguousarray(b[::-1].T)
 
 
 @numba.njit(cache=True, nogil=True)
 def _dtw_score(a, b, q_a, q_b, lam):  # pragma: no cover - compiled
-    """Accumulated squared cost of the optimal path: each cell ``cost + min(up, left, diagonal)``, with one row of
-    length n_b + 1 kept. The cost of a pair is ``|a_i - b_j|^2``, plus ``(lam * angle(q_a_i, q_b_j))^2`` when
-    orientations are given (the pose distance squared, :func:`lfd.metrics.pose_dtw_score`). ``q_a = q_b = None``
-    compiles a form without the angle term (numba prunes the branch).
+    """Accumulated squared cost of the optimal path: each cell ``cost + min(up, left, diagonal)``. The cost of a
+    pair is ``|a_i - b_j|^2``, plus ``(lam * angle(q_a_i, q_b_j))^2`` when orientations are given (the pose
+    distance squared, :func:`lfd.metrics.pose_dtw_score`). ``q_a = q_b = None`` compiles a form without the angle
+    term (numba prunes the branch).
 
-    :data:`ROWS` rows of ``a`` advance together, each a column behind the one above it: row r at column j takes row
-    r - 1's cell at j as it is made. One row alone waits on each cell's left neighbour; four are four independent
-    chains of additions (half the time). Every cell's sum is the same, so is the result, to the bit."""
+    One anti-diagonal ``i + j = d`` at a time: its cells depend on the two diagonals before it, not on each other,
+    so each diagonal is a few loops over contiguous memory that compile to vector instructions (a row's cells wait
+    on their left neighbour one by one). The accumulated costs of the last two diagonals are kept, indexed by
+    ``i + 1`` (the index before a diagonal's first cell and the one past its last are infinite: no cell there), the
+    start a virtual cell of cost 0 before (0, 0). Every cell's sum is the row by row recursion's (a minimum of three
+    is the same number in any order), so is the result, to the bit."""
     n_a, n_b = a.shape[0], b.shape[0]
-    b_t = np.ascontiguousarray(b.T)
-    previous = np.full(n_b + 1, np.inf)  # the last finished row's accumulated costs, previous[j + 1] for column j
-    previous[0] = 0.0
-    cost = np.empty((ROWS, n_b))
-    i = 0
-    while i + ROWS <= n_a:
-        _pair_costs(a, i, ROWS, b_t, q_a, q_b, lam, cost)
-        cost_0, cost_1, cost_2, cost_3 = cost[0], cost[1], cost[2], cost[3]
-        left_0, left_1, left_2, left_3, diag = np.inf, np.inf, np.inf, np.inf, previous[0]
-        for j in range(n_b):
-            up = previous[j + 1]
-            cell_0 = cost_0[j] + min(up, left_0, diag)
-            cell_1 = cost_1[j] + min(cell_0, left_1, left_0)
-            cell_2 = cost_2[j] + min(cell_1, left_2, left_1)
-            cell_3 = cost_3[j] + min(cell_2, left_3, left_2)
-            previous[j + 1] = cell_3
-            left_0, left_1, left_2, left_3, diag = cell_0, cell_1, cell_2, cell_3, up
-        previous[0] = np.inf
-        i += ROWS
-    while i < n_a:  # the last rows, one at a time
-        _pair_costs(a, i, 1, b_t, q_a, q_b, lam, cost)
-        cost_0 = cost[0]
-        left_0, diag = np.inf, previous[0]
-        for j in range(n_b):
-            up = previous[j + 1]
-            left_0 = cost_0[j] + min(up, left_0, diag)
-            previous[j + 1] = left_0
-            diag = up
-        previous[0] = np.inf
-        i += 1
-    return previous[n_b]
+    a_t, b_reversed = np.ascontiguousarray(a.T), _reversed_t(b)
+    before, last, current = np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf)
+    before[0] = 0.0
+    pair = np.empty(n_a)
+    for d in range(n_a + n_b - 1):
+        lo, length = _diagonal(n_a, n_b, d)
+        cost = pair[:length]
+        _diagonal_costs(a_t, b_reversed, q_a, q_b, lam, d, lo, cost)
+        diag, up, left = before[lo : lo + length], last[lo : lo + length], last[lo + 1 : lo + 1 + length]
+        cell = current[lo + 1 : lo + 1 + length]
+        for q in range(length):
+            best = up[q] if up[q] < diag[q] else diag[q]
+            best = left[q] if left[q] < best else best
+            cell[q] = cost[q] + best
+        current[lo] = np.inf  # no cell (lo - 1, d - lo + 1): the next diagonals read it (the index past the end is
+        # never written before it is read: it stays infinite)
+        before, last, current = last, current, before
+    return last[n_a]

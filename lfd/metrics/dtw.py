@@ -17,7 +17,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from lfd.metrics._kernel import _pair
+from lfd.metrics._kernel import _diagonal, _diagonal_costs, _pair, _reversed_t
 
 __all__ = ["dtw_path"]
 
@@ -59,20 +59,19 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
 
     The cells of an anti-diagonal depend only on the two before it, not on each other, so each diagonal is a few
     loops over contiguous memory that compile to vector instructions (a row's cells wait on their left neighbour
-    one by one). ``b`` is stored reversed, so that along a diagonal both curves are read forwards. The accumulated
-    costs of the last two diagonals are kept, indexed by ``i + 1`` (the index before a diagonal's first cell and the
-    one past its last are infinite: no cell there); the start is a virtual cell of cost 0 before (0, 0). The choices of diagonal d fill
-    whole bytes from ``offsets[d]``, one cell in 2 bits, in the order of i. Every cell's cost is the sum and the
-    choice the comparison of the row by row recursion, so the costs and the path are the same, to the bit."""
-    n_a, n_b, n_dims = a.shape[0], b.shape[0], a.shape[1]
-    a_t = np.ascontiguousarray(a.T)
-    b_reversed = np.ascontiguousarray(b[::-1].T)  # b_reversed[k, n_b - 1 - j] = b[j, k]
+    one by one). The pair costs and the kept diagonals are :func:`lfd.metrics._kernel._dtw_score`'s: ``b`` stored
+    reversed, so that along a diagonal both curves are read forwards; the accumulated costs of the last two
+    diagonals indexed by ``i + 1``, infinite where there is no cell; the start a virtual cell of cost 0 before
+    (0, 0). The choices of diagonal d fill whole bytes from ``offsets[d]``, one cell in 2 bits, in the order of i.
+    Every cell's cost is the sum and the choice the comparison of the row by row recursion, so the costs and the path are the same, to the bit."""
+    n_a, n_b = a.shape[0], b.shape[0]
+    a_t, b_reversed = np.ascontiguousarray(a.T), _reversed_t(b)
     n_diagonals = n_a + n_b - 1
     offsets = np.empty(n_diagonals, dtype=np.int64)
     n_bytes = 0
     for d in range(n_diagonals):
         offsets[d] = n_bytes
-        n_bytes += (min(d, n_a - 1) - max(0, d - n_b + 1) + 4) // 4
+        n_bytes += (_diagonal(n_a, n_b, d)[1] + 3) // 4
     choices = np.empty(n_bytes, dtype=np.uint8)
     before, last, current = np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf), np.full(n_a + 2, np.inf)
     before[0] = 0.0  # the virtual cell (-1, -1): (0, 0) steps from it diagonally
@@ -80,16 +79,9 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
     codes = np.zeros(4 * ((n_a + 7) // 4), dtype=np.uint8)
     words = codes.view(np.uint32)  # four codes a word, to pack four cells a byte in one vector loop
     for d in range(n_diagonals):
-        lo, hi = max(0, d - n_b + 1), min(d, n_a - 1)  # rows of the diagonal's cells (i, d - i)
-        length = hi - lo + 1
-        # views from index 0 up, so that every index is known to be in range: the loops vectorize
+        lo, length = _diagonal(n_a, n_b, d)  # the cells (i, d - i) for i from lo
         pair = dist[:length]
-        pair[:] = 0.0
-        for k in range(n_dims):  # |a_i - b_j|^2 summed over the dimensions in order (:func:`_pair_costs`)
-            a_k, b_k = a_t[k, lo : lo + length], b_reversed[k, n_b - 1 - d + lo : n_b - 1 - d + lo + length]
-            for q in range(length):
-                diff = a_k[q] - b_k[q]
-                pair[q] += diff * diff
+        _diagonal_costs(a_t, b_reversed, None, None, 0.0, d, lo, pair)
         diag, up, left = before[lo : lo + length], last[lo : lo + length], last[lo + 1 : lo + 1 + length]
         cell, code = current[lo + 1 : lo + 1 + length], codes[:length]
         for q in range(length):  # the first minimum in the order diagonal, up (a step in a), left (tslearn's argmin)
@@ -104,8 +96,8 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
         for q in range(packed.shape[0]):
             word = words[q]
             packed[q] = np.uint8((word | (word >> 6) | (word >> 12) | (word >> 18)) & 0xFF)
-        current[lo] = np.inf  # no cell (lo - 1, d - lo + 1): the next diagonals read it (the index past the end, hi + 2,
-        # is never written before it is read: it stays infinite)
+        current[lo] = np.inf  # no cell (lo - 1, d - lo + 1): the next diagonals read it (the index past the end is
+        # never written before it is read: it stays infinite)
         before, last, current = last, current, before
     path = np.empty((n_a + n_b - 1, 2), dtype=np.intp)
     i, j, k = n_a - 1, n_b - 1, n_a + n_b - 2
@@ -117,7 +109,7 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
             i -= 1
         else:
             d = i + j
-            q = i - max(0, d - n_b + 1)
+            q = i - _diagonal(n_a, n_b, d)[0]
             code = (choices[offsets[d] + (q >> 2)] >> (2 * (q & 3))) & 3
             if code == _DIAG:
                 i -= 1
