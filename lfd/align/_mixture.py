@@ -380,25 +380,26 @@ def _e_step(Xt, projected, precisions_chol, constant, terms, resp, log_norm, cou
     weighted = np.empty((n_components, CHUNK))
     value = np.empty(CHUNK)
     shifted = np.empty(n_components)
-    count_lanes = np.zeros((n_components, LANES))
-    sum_lanes = np.zeros((n_components, n_features, LANES))
+    count_lanes = np.zeros(n_components * LANES)  # (K, LANES) and (K, d, LANES), flat (:func:`_accumulate`)
+    sum_lanes = np.zeros(n_components * n_features * LANES)
     whole = n_samples - n_samples % LANES
     entropy = 0.0
     for start in range(0, n_samples, CHUNK):
         size = min(CHUNK, n_samples - start)
         for k in range(n_components):
-            w = weighted[k]
-            w[:size] = -0.0
+            w = weighted[k, :size]  # views from index 0: every index is known to be in range, the loops vectorize
+            v = value[:size]
+            w[:] = -0.0
             for j in range(n_features):  # (x P)_j: P is upper triangular, the zeros below add nothing
-                value[:size] = 0.0
+                v[:] = 0.0
                 for i in range(j + 1):
                     factor = precisions_chol[k, i, j]
-                    x = Xt[i]
+                    x = Xt[i, start : start + size]
                     for q in range(size):
-                        value[q] += x[start + q] * factor
+                        v[q] += x[q] * factor
                 mean = projected[k, j]
                 for q in range(size):
-                    w[q] += (value[q] - mean) ** 2
+                    w[q] += (v[q] - mean) ** 2
             for q in range(size):
                 w[q] = -0.5 * (constant + w[q])
             for t in range(terms.shape[0]):
@@ -444,8 +445,8 @@ def _moments(Xt, resp):  # pragma: no cover - compiled
     """
     n_features, n_samples = Xt.shape
     n_components = resp.shape[0]
-    count_lanes = np.zeros((n_components, LANES))
-    sum_lanes = np.zeros((n_components, n_features, LANES))
+    count_lanes = np.zeros(n_components * LANES)  # (K, LANES) and (K, d, LANES), flat (:func:`_accumulate`)
+    sum_lanes = np.zeros(n_components * n_features * LANES)
     whole = n_samples - n_samples % LANES
     _accumulate(Xt, resp, 0, whole, count_lanes, sum_lanes)
     counts = np.empty(n_components)
@@ -456,14 +457,22 @@ def _moments(Xt, resp):  # pragma: no cover - compiled
 
 @numba.njit(cache=True, nogil=True, inline="always")
 def _accumulate(Xt, resp, start, stop, count_lanes, sum_lanes):  # pragma: no cover - compiled
-    """Add rows ``start:stop`` (whole blocks of :data:`LANES`) to the running sums of :func:`_moments`."""
-    for block in range(start, stop, LANES):
-        for k in range(resp.shape[0]):
+    """Add rows ``start:stop`` (whole blocks of :data:`LANES`) to the running sums of :func:`_moments`:
+    ``count_lanes[k LANES + lane]`` and ``sum_lanes[(k d + i) LANES + lane]``, flat (plain address arithmetic, a
+    fifth faster than through 2-D and 3-D arrays), each lane's sum in the rows' order."""
+    n_features = Xt.shape[0]
+    for k in range(resp.shape[0]):
+        r = resp[k, start:stop]
+        at = k * LANES
+        for block in range(0, stop - start, LANES):
             for lane in range(LANES):
-                count_lanes[k, lane] += resp[k, block + lane]
-            for i in range(Xt.shape[0]):
+                count_lanes[at + lane] += r[block + lane]
+        for i in range(n_features):
+            x = Xt[i, start:stop]
+            at = (k * n_features + i) * LANES
+            for block in range(0, stop - start, LANES):
                 for lane in range(LANES):
-                    sum_lanes[k, i, lane] += resp[k, block + lane] * Xt[i, block + lane]
+                    sum_lanes[at + lane] += r[block + lane] * x[block + lane]
 
 
 @numba.njit(cache=True, nogil=True, inline="always")
@@ -473,14 +482,14 @@ def _reduce(Xt, resp, whole, count_lanes, sum_lanes, counts, sums):  # pragma: n
     for k in range(resp.shape[0]):
         total = 0.0
         for lane in range(LANES):
-            total += count_lanes[k, lane]
+            total += count_lanes[k * LANES + lane]
         for n in range(whole, n_samples):
             total += resp[k, n]
         counts[k] = total
         for i in range(n_features):
             total = 0.0
             for lane in range(LANES):
-                total += sum_lanes[k, i, lane]
+                total += sum_lanes[(k * n_features + i) * LANES + lane]
             for n in range(whole, n_samples):
                 total += resp[k, n] * Xt[i, n]
             sums[k, i] = total
