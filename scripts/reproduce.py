@@ -196,7 +196,19 @@ def _timed(folder: str, function, args, kwargs) -> tuple[str, int, float, float,
     return folder, args[0], time.perf_counter() - wall, time.process_time() - cpu, result  # execute_job(idx, ...)
 
 
-def run(out: Path, experiments: list[str], command: str) -> dict:
+def _prepare_report() -> None:
+    """What the report will load, loaded while the pool runs the jobs (this process only waits for them then): its
+    modules (pandas, scipy.stats for the claims' tests, matplotlib) here, and its two helper processes started."""
+    import scipy.stats  # noqa: F401 - imported for the report, which imports it on first use
+
+    import lfd.figures
+    import lfd.report.markdown
+
+    lfd.figures._pyplot()
+    lfd.report.markdown.prepare_parallel()
+
+
+def run(out: Path, experiments: list[str], command: str, meanwhile=None) -> dict:
     """Run the sweeps of ``experiments`` into ``out`` through one pool; their times (the total wall time; per
     experiment the sum of its jobs' wall and CPU seconds; every job's own).
 
@@ -205,7 +217,8 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
     experiments, longest first, started while the later sweeps are still composed (the experiments with the longest
     jobs first): a short sweep no longer leaves a core idle at its end, and every worker imports lfd and loads its
     kernels once. Each job is the launcher's own
-    ``execute_job`` call, so every job folder holds what ``lfd -m`` writes.
+    ``execute_job`` call, so every job folder holds what ``lfd -m`` writes. ``meanwhile``, when given, is called in
+    this process once every job is queued, while the pool runs them.
     """
     import threading
 
@@ -262,6 +275,8 @@ def run(out: Path, experiments: list[str], command: str) -> dict:
         Sweeper.validate_batch_is_legal = original_check
         composing = time.process_time() - composing  # this process's CPU (the pool thread's share is small)
         queue.close()
+        if meanwhile is not None and sys.exc_info()[0] is None and not pool_error:
+            meanwhile()
         pool.join()
     if pool_error:
         raise pool_error[0]
@@ -318,7 +333,7 @@ def main() -> None:
     else:
         # T1 times DTW, cDTW, FastDTW and SS against each other: it runs after the pool, alone on the machine
         pooled = [experiment for experiment in arguments.only if experiment not in ALONE]
-        timing = run(out, pooled, command) if pooled else None
+        timing = run(out, pooled, command, meanwhile=_prepare_report) if pooled else None
         for experiment in [experiment for experiment in arguments.only if experiment in ALONE]:
             timing = _then(timing, run(out, [experiment], command))
         (out / "wall_times.json").write_text(json.dumps(timing, indent=1))

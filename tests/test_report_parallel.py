@@ -10,6 +10,7 @@ from lfd.align import Euclidean
 from lfd.demos import DemoSet
 from lfd.pipeline import Pipeline
 from lfd.report import write_report
+from lfd.report.markdown import _PREPARED, prepare_parallel
 
 
 def _runs(root, runs: list[tuple[str, str]]) -> None:
@@ -36,7 +37,9 @@ def _written(root, out, parallel: bool) -> dict[str, bytes]:
 def test_a_parallel_report_is_the_serial_report_to_the_byte(tmp_path):
     _runs(tmp_path / "runs", [("a", "A/ONE"), ("b", "B/TWO"), ("c", "C/THREE")])
     serial = _written(tmp_path / "runs", tmp_path / "serial", parallel=False)
+    prepare_parallel()  # the helpers started ahead, as scripts/reproduce.py starts them; the report uses them up
     parallel = _written(tmp_path / "runs", tmp_path / "parallel", parallel=True)
+    assert not _PREPARED
     assert sorted(serial) == sorted(parallel) and len(serial) == 4  # the text and one figure a section
     assert all(serial[name] == parallel[name] for name in serial)
     assert not (tmp_path / "parallel" / "figures" / ".helper").exists()

@@ -24,7 +24,18 @@ from lfd.report.runs import read_runs, status_section
 from lfd.report.sections import SECTIONS
 from lfd.report.tables import demo_values
 
-__all__ = ["write_report"]
+__all__ = ["prepare_parallel", "write_report"]
+
+#: The helper processes that :func:`prepare_parallel` started and the next parallel report uses.
+_PREPARED: list = []
+
+
+def prepare_parallel() -> None:
+    """Start the two processes of the next ``write_report(parallel=True)`` now: they import while the caller does
+    other work (``scripts/reproduce.py`` calls it while its last jobs run), and the report finds them ready. That
+    report shuts them down; a later one starts its own."""
+    if not _PREPARED:
+        _PREPARED.append(_Helper())
 
 
 class _Figures:
@@ -80,7 +91,7 @@ def write_report(
     """
     root = Path(path)
     out = Path(out) if out is not None else root
-    helper = _Helper() if parallel else None
+    helper = (_PREPARED.pop() if _PREPARED else _Helper()) if parallel else None
     try:
         return _write(root, out, title, preamble, filename, helper)
     finally:
@@ -158,7 +169,7 @@ class _Helper:
 
         self.pool = ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("spawn"))
         for _ in range(2):
-            self.pool.submit(importlib.import_module, "lfd.report.sections")
+            self.pool.submit(importlib.import_module, "lfd.report.markdown")
 
     def start(self, experiments: list[str], parts: dict, folder: Path, root: Path) -> _Elsewhere:
         """Every section of ``experiments`` as a task, each saving its figures in a folder of its own below
