@@ -156,6 +156,8 @@ MUTANTS = [
            "best = best", METRICS),
     Mutant("dtw-score-diagonal-start-not-cleared", METRICS_KERNEL, "        current[lo] = np.inf", "        pass",
            METRICS),
+    Mutant("dtw-long-diagonal-third-axis-against-the-second", METRICS_KERNEL,
+           "a_2[q] - b_2[q]", "a_2[q] - b_1[q]", (*METRICS, *DTW_PATH)),
     Mutant("dtw-score-reads-b-one-sample-late", METRICS_KERNEL, "    first = n_b - 1 - d + lo",
            "    first = max(n_b - 2 - d + lo, 0)", METRICS),
     Mutant("dtw-path-diagonal-start-not-cleared", DTW_PY, "        current[lo] = np.inf", "        pass", DTW_PATH),

@@ -158,9 +158,11 @@ def test_alignment_metrics_refuses_a_foreign_set(wave_set):
 
 
 @pytest.mark.parametrize(("n_a", "n_b", "n_dims"), [(1, 4, 1), (37, 90, 2), (120, 80, 3), (2, 9, 2), (3, 5, 3),
-                                                    (5, 7, 2), (6, 1, 1), (7, 12, 3), (9, 9, 2)])
+                                                    (5, 7, 2), (6, 1, 1), (7, 12, 3), (9, 9, 2), (300, 700, 2),
+                                                    (640, 290, 3), (400, 400, 4)])
 def test_dtw_score_equals_tslearn_squared(n_a, n_b, n_dims):
-    """Row counts below, at and between the kernel's blocks of rows (4), against tslearn's recursion."""
+    """One cell, one row or column, short diagonals, and diagonals past the kernel's one-pass length (256 cells,
+    2-D and 3-D, and the general loop in 4-D), against tslearn's recursion."""
     from tslearn.metrics import dtw
 
     rng = np.random.default_rng(n_a)

@@ -60,6 +60,10 @@ def _directed_hausdorff_squared(a, b):  # pragma: no cover - compiled
     return largest
 
 
+#: Diagonals of at least this many cells get their 2-D and 3-D pair costs in one pass (:func:`_diagonal_costs`).
+LONG_DIAGONAL = 256
+
+
 @numba.njit(cache=True, nogil=True, inline="always")
 def _diagonal(n_a, n_b, d):  # pragma: no cover - compiled
     """The rows ``lo .. lo + length - 1`` of the cells ``(i, d - i)`` of anti-diagonal ``d``."""
@@ -76,13 +80,29 @@ def _diagonal_costs(a_t, b_reversed, q_a, q_b, lam, d, lo, cost):  # pragma: no 
     so that every index is known to be in range and the loops vectorize."""
     n_dims, n_b = b_reversed.shape
     length = cost.shape[0]
-    cost[:] = 0.0
     first = n_b - 1 - d + lo
-    for k in range(n_dims):
-        a_k, b_k = a_t[k, lo : lo + length], b_reversed[k, first : first + length]
+    # the curves of the paper (LASA in 2-D, AutoLab in 3-D) in one pass over a long diagonal (the loops' set-up
+    # costs more than the pass saves on diagonals of a few hundred cells)
+    if n_dims == 2 and length >= LONG_DIAGONAL:
+        a_0, a_1 = a_t[0, lo : lo + length], a_t[1, lo : lo + length]
+        b_0, b_1 = b_reversed[0, first : first + length], b_reversed[1, first : first + length]
         for q in range(length):
-            diff = a_k[q] - b_k[q]
-            cost[q] += diff * diff
+            diff_0, diff_1 = a_0[q] - b_0[q], a_1[q] - b_1[q]
+            cost[q] = diff_0 * diff_0 + diff_1 * diff_1  # 0 + x is x: the same sum as the general loop's
+    elif n_dims == 3 and length >= LONG_DIAGONAL:
+        a_0, a_1, a_2 = a_t[0, lo : lo + length], a_t[1, lo : lo + length], a_t[2, lo : lo + length]
+        b_0, b_1 = b_reversed[0, first : first + length], b_reversed[1, first : first + length]
+        b_2 = b_reversed[2, first : first + length]
+        for q in range(length):
+            diff_0, diff_1, diff_2 = a_0[q] - b_0[q], a_1[q] - b_1[q], a_2[q] - b_2[q]
+            cost[q] = diff_0 * diff_0 + diff_1 * diff_1 + diff_2 * diff_2
+    else:
+        cost[:] = 0.0
+        for k in range(n_dims):
+            a_k, b_k = a_t[k, lo : lo + length], b_reversed[k, first : first + length]
+            for q in range(length):
+                diff = a_k[q] - b_k[q]
+                cost[q] += diff * diff
     if q_a is not None:
         for q in range(length):
             turn = lam * _angle(q_a, lo + q, q_b, d - lo - q)
