@@ -79,6 +79,10 @@ end of this report):
 #: saved arrays, so the jobs draw none of their own (``figures/barycenters.png``: 5 s of CPU over the 69 jobs).
 JOB_SETTINGS = ["runner.figures=false"]
 
+#: The report is built in parallel processes (lfd.report.write_report's ``parallel``) from this many experiments on:
+#: its two helper processes cost about 3 s of CPU to start, which a report of one or two experiments does not repay.
+PARALLEL_REPORT = 3
+
 #: Rough CPU seconds of a job on this 2-core machine (from the timings of a reproduction), used only to start the
 #: longest jobs first across all experiments: (sweep folder, an override of the job) -> seconds; the largest match
 #: counts, and a job that matches none counts 1 s. Wrong numbers cost wall time, never a result.
@@ -333,7 +337,8 @@ def main() -> None:
     else:
         # T1 times DTW, cDTW, FastDTW and SS against each other: it runs after the pool, alone on the machine
         pooled = [experiment for experiment in arguments.only if experiment not in ALONE]
-        timing = run(out, pooled, command, meanwhile=_prepare_report) if pooled else None
+        parallel = len(arguments.only) >= PARALLEL_REPORT
+        timing = run(out, pooled, command, meanwhile=_prepare_report if parallel else None) if pooled else None
         for experiment in [experiment for experiment in arguments.only if experiment in ALONE]:
             timing = _then(timing, run(out, [experiment], command))
         (out / "wall_times.json").write_text(json.dumps(timing, indent=1))
@@ -354,7 +359,7 @@ def main() -> None:
     ]
     report = write_report(out, out=arguments.docs or out, title="lfd: reproduction of the paper's comparisons",
                           preamble="\n".join(lines), filename="reproduction.md" if arguments.docs else "report.md",
-                          parallel=True)
+                          parallel=len(walls) >= PARALLEL_REPORT)
     print(f"reproduce: {total:.0f} s in all; report in {report}")
 
 
