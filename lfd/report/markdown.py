@@ -32,7 +32,7 @@ _PREPARED: list = []
 
 def prepare_parallel() -> None:
     """Start the two processes of the next ``write_report(parallel=True)`` now: they import while the caller does
-    other work (``scripts/reproduce.py`` calls it while its last jobs run), and the report finds them ready. That
+    other work (``scripts/reproduce.py`` calls it while its pool runs the jobs), and the report finds them ready. That
     report shuts them down; a later one starts its own."""
     if not _PREPARED:
         _PREPARED.append(_Helper())
