@@ -82,7 +82,8 @@ def write_report(
         fidelity summary and the comparison files (the helpers are spawned: about 1.5 s of CPU each to start, worth
         it for a report of many experiments, such as the reproduction's). The same report and figures, to the
         byte: the sections do not depend on each other, and should two of them name a figure alike (which the
-        serial order would number), every section is built again here, in order.
+        serial order would number), every section is built again here, in order. As with any spawned process, a
+        script that asks for it needs the ``if __name__ == "__main__":`` guard.
 
     Returns
     -------
