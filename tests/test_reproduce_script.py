@@ -2,8 +2,9 @@
 joblib launcher): its job folders must hold what ``lfd -m`` writes for the same sweep.
 
 The oracle is ``lfd -m experiment=f7b`` itself (with the script's ``JOB_SETTINGS``: no figure per job), a real
-process, run into another folder: every job's ``metrics.csv`` must be the same bytes, each folder complete, and the script's ``wall_times.json`` must list every job once. The
-script ends without multiprocessing's warning of leaked semaphores (tqdm's lock in the workers, once).
+process, run into another folder: every job's ``metrics.csv`` must be the same bytes, each folder complete, and the
+script's ``wall_times.json`` must list every job once. The script ends without multiprocessing's warning of leaked
+semaphores (tqdm's lock in the workers, once).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """What the distances between two sampled curves share: the checks of two point sets, the compiled directed
-Hausdorff distance and the compiled DTW recursion along anti-diagonals (position and pose costs), read by :mod:`lfd.metrics.geometry`,
-:mod:`lfd.metrics.dtw` and :mod:`lfd.metrics.orientation`.
+Hausdorff distance and the compiled DTW recursion along anti-diagonals (position and pose costs; its pair costs
+serve the DTW path too), read by :mod:`lfd.metrics.geometry`, :mod:`lfd.metrics.dtw` and :mod:`lfd.metrics.orientation`.
 """
 
 from __future__ import annotations

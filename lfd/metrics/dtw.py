@@ -63,7 +63,9 @@ def _dtw_path(a, b):  # pragma: no cover - compiled
     reversed, so that along a diagonal both curves are read forwards; the accumulated costs of the last two
     diagonals indexed by ``i + 1``, infinite where there is no cell; the start a virtual cell of cost 0 before
     (0, 0). The choices of diagonal d fill whole bytes from ``offsets[d]``, one cell in 2 bits, in the order of i.
-    Every cell's cost is the sum and the choice the comparison of the row by row recursion, so the costs and the path are the same, to the bit."""
+    Every cell's cost is the sum and its choice the comparison of the row by row recursion, so the costs and the
+    path are the same, to the bit. The cell loop is the twin of ``_dtw_score``'s, with the choices kept: one shared
+    loop storing the choices into scratch made d_DTW 10-27 % slower, so each kernel has its own."""
     n_a, n_b = a.shape[0], b.shape[0]
     a_t, b_reversed = np.ascontiguousarray(a.T), _reversed_t(b)
     n_diagonals = n_a + n_b - 1

@@ -126,12 +126,8 @@ def _write(root: Path, out: Path, title: str, preamble: str, filename: str, help
                   markdown_table(["experiment", "pipeline", "group", "error"],
                                  [[row["experiment"], row["label"], row["group"], str(row["error"]).replace("|", "/")[:300]]
                                   for _, row in failed.iterrows()]), ""]
-    texts = {experiment: _section(experiment, parts[experiment], saver, root)
-             for experiment in order if elsewhere is None or experiment not in elsewhere.experiments}
-    if elsewhere is not None and not elsewhere.merge_into(saver, texts):
-        for name in saver.saved:  # two sections named a figure alike: all of them again, in order
-            (saver.folder / f"{name}.png").unlink()
-        saver = _Figures(out / "figures")
+    texts = elsewhere.merged_into(saver) if elsewhere is not None else None
+    if texts is None:  # a serial report, or two sections named a figure alike: every section here, in order
         texts = {experiment: _section(experiment, parts[experiment], saver, root) for experiment in order}
     for experiment in order:
         heading = SECTIONS.get(experiment, (f"Runs{' of ' + experiment if experiment else ''}", None))[0]
@@ -187,23 +183,23 @@ class _Helper:
 
 
 class _Elsewhere:
-    """The sections the helpers build: their texts and figures once :meth:`merge_into` has them."""
+    """The sections the helpers build: their texts and figures once :meth:`merged_into` has them."""
 
     def __init__(self, experiments: list[str], folder: Path, folders: list[Path], futures: list) -> None:
         self.experiments, self.folder, self.folders, self.futures = experiments, folder, folders, futures
 
-    def merge_into(self, saver: _Figures, texts: dict[str, str]) -> bool:
-        """Add the sections to ``texts`` in order and move their figures beside ``saver``'s; False (nothing moved)
-        when two sections saved a figure of one name."""
+    def merged_into(self, saver: _Figures) -> dict[str, str] | None:
+        """The sections' texts by experiment, their figures moved into ``saver``'s folder (which holds none yet: the
+        sections are the report's only figures); None, nothing moved, when two sections saved a figure of one
+        name."""
         done = [future.result() for future in self.futures]
         names = [name for _, taken in done for name in taken]
-        if len(set(names)) < len(names) or set(names) & saver.saved:
+        if len(set(names)) < len(names):
             shutil.rmtree(self.folder)
-            return False
+            return None
         for where, (_, taken) in zip(self.folders, done, strict=True):
             for name in taken:
                 (where / f"{name}.png").replace(saver.folder / f"{name}.png")
                 saver.saved.add(name)
         shutil.rmtree(self.folder)
-        texts.update({experiment: text for experiment, (text, _) in zip(self.experiments, done, strict=True)})
-        return True
+        return {experiment: text for experiment, (text, _) in zip(self.experiments, done, strict=True)}
