@@ -85,6 +85,41 @@ def test_kill_between_the_two_renames_puts_the_previous_dataset_back(tmp_path):
     assert len(load_lerobot(target)[0]) == 2 and partials(target) == []
 
 
+def _interrupt_after(monkeypatch, module, name: str, when) -> None:
+    """Make ``module.name`` do its work, then raise KeyboardInterrupt (a SIGTERM raised as one, lfd-export's
+    handler) when ``when(*arguments)``: the signal landing between that call and the next statement."""
+    real = getattr(module, name)
+
+    def then_interrupt(*arguments, **keywords):
+        result = real(*arguments, **keywords)
+        if when(*arguments):
+            raise KeyboardInterrupt
+        return result
+
+    monkeypatch.setattr(module, name, then_interrupt)
+
+
+def test_an_interrupt_just_after_the_partial_folder_is_made_leaves_nothing(tmp_path, monkeypatch):
+    import tempfile
+
+    target = tmp_path / "data"
+    _interrupt_after(monkeypatch, tempfile, "mkdtemp", lambda *arguments: True)
+    with pytest.raises(KeyboardInterrupt):
+        export_lerobot(demos(2), target)
+    assert list(tmp_path.iterdir()) == []  # no target, no partial folder, no lock
+
+
+def test_an_interrupt_between_the_two_renames_puts_the_previous_dataset_back(tmp_path, monkeypatch):
+    target = tmp_path / "data"
+    export_lerobot(demos(2), target)
+    _interrupt_after(monkeypatch, os, "rename", lambda source, destination: Path(destination).name == "previous")
+    with pytest.raises(KeyboardInterrupt):
+        export_lerobot(demos(4), target, overwrite=True)
+    monkeypatch.undo()
+    assert len(load_lerobot(target)[0]) == 2  # the old dataset, back in place
+    assert partials(target) == [] and not lock_of(target).exists()
+
+
 def test_existing_target_is_refused_unless_overwrite(tmp_path):
     target = tmp_path / "data"
     export_lerobot(demos(2, seed=1), target)

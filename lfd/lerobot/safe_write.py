@@ -87,19 +87,21 @@ def recover(target: str | os.PathLike, who: str = "export_lerobot") -> None:
         _recover_partials(target)
 
 
-def _recover_partials(target: Path) -> None:
-    """Clear the partial folders that exports killed outright left next to ``target`` (the lock is held).
+def _recover_partials(target: Path, stale: bool = True) -> None:
+    """Clear the partial folders next to ``target`` (the lock is held): those that exports killed outright left
+    (``stale``, each removal logged), or this export's own after an error or an interrupt (``stale=False``).
 
-    A previous dataset inside one (a kill between the two renames of an overwrite) goes back to ``target`` when
-    ``target`` is missing; the rest is removed.
+    A previous dataset inside one (a kill or an interrupt between the two renames of an overwrite) goes back to
+    ``target`` when ``target`` is missing; the rest is removed.
     """
-    for stale in sorted(target.parent.glob(f".{target.name}{_PARTIAL}*")):
-        previous = stale / "previous"
+    for partial in sorted(target.parent.glob(f".{target.name}{_PARTIAL}*")):
+        previous = partial / "previous"
         if not os.path.lexists(target) and (previous / "meta" / "info.json").is_file():
             os.rename(previous, target)
-            log.warning("restored %s from %s, left by an export interrupted while replacing it", target, stale)
-        log.warning("removing %s, left by an interrupted export", stale)
-        shutil.rmtree(stale, ignore_errors=True)
+            log.warning("restored %s from %s, left by an export interrupted while replacing it", target, partial)
+        if stale:
+            log.warning("removing %s, left by an interrupted export", partial)
+        shutil.rmtree(partial, ignore_errors=True)
 
 
 @contextlib.contextmanager
@@ -126,19 +128,18 @@ def staged(target: Path, overwrite: bool, who: str = "export_lerobot") -> Iterat
     with _lock(target, who):
         _recover_partials(target)
         replaceable(target, overwrite)  # a dataset put back just now counts
-        staging = Path(tempfile.mkdtemp(prefix=f".{target.name}{_PARTIAL}", dir=target.parent))
-        root, previous = staging / "dataset", staging / "previous"
+        # Everything from the folder's creation on is inside the try: an interrupt (a SIGTERM raised as one) can land
+        # between any two statements, even just after mkdtemp made the folder or between the two renames, and the
+        # clean-up then finds the folder by its prefix (the lock makes every partial folder of target this export's)
+        # and puts a previous dataset moved aside back.
         try:
+            staging = Path(tempfile.mkdtemp(prefix=f".{target.name}{_PARTIAL}", dir=target.parent))
+            root, previous = staging / "dataset", staging / "previous"
             yield root
             if os.path.lexists(target):
                 os.rename(target, previous)
-            try:
-                os.rename(root, target)
-            except BaseException:
-                if os.path.lexists(previous) and not os.path.lexists(target):
-                    os.rename(previous, target)
-                raise
-        except BaseException:
+            os.rename(root, target)
             shutil.rmtree(staging, ignore_errors=True)
+        except BaseException:
+            _recover_partials(target, stale=False)
             raise
-        shutil.rmtree(staging, ignore_errors=True)
