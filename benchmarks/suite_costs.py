@@ -10,7 +10,9 @@ started under the suite (those whose environment keeps ``PYTHONPATH``: a lower b
 the pytest process's children's after it ends.
 
 The floors: the whole run's CPU shared by the cores, and the same without the child processes (the suite's wall time
-if every process a test starts cost nothing).
+if every process a test starts cost nothing). Then the 15 costliest test files and the 30 costliest tests.
+``LFD_SUITE_COSTS_OUT=FILE`` also writes every test's record (its worker, start, wall and CPU) to ``FILE``, one JSON
+object a line: the workers' timelines (when each started its first test, when it ended its last).
 """
 
 from __future__ import annotations
@@ -53,7 +55,8 @@ if os.environ.get(RECORDS):  # loaded by pytest (-p suite_costs): one record a t
                                _cpu(resource.getrusage(resource.RUSAGE_CHILDREN)), time.perf_counter())
         yield
         _OUT.write(json.dumps({
-            "test": item.nodeid, "wall": time.perf_counter() - wall,
+            "test": item.nodeid, "worker": os.environ.get("PYTEST_XDIST_WORKER"), "start": wall,
+            "wall": time.perf_counter() - wall,
             "own": _cpu(resource.getrusage(resource.RUSAGE_SELF)) - own,
             "children": _cpu(resource.getrusage(resource.RUSAGE_CHILDREN)) - children,
         }) + "\n")
@@ -74,6 +77,8 @@ def main() -> None:
         total = _cpu(resource.getrusage(resource.RUSAGE_CHILDREN))
         records = [json.loads(line) for file in Path(folder).glob("tests-*.jsonl") for line in file.open()]
         processes = len((Path(folder) / "processes.txt").read_text().split())
+    if os.environ.get("LFD_SUITE_COSTS_OUT"):  # every test's record, for a closer look
+        Path(os.environ["LFD_SUITE_COSTS_OUT"]).write_text("".join(json.dumps(record) + "\n" for record in records))
     own = sum(record["own"] for record in records)
     children = sum(record["children"] for record in records)
     cores = os.cpu_count() or 1
@@ -97,6 +102,9 @@ def main() -> None:
     for name, (test_wall, test_own, test_children, count) in sorted(files.items(), key=lambda item: -item[1][1]
                                                                      - item[1][2])[:15]:
         print(f"| {name} | {count} | {test_wall:.0f} | {test_own:.0f} | {test_children:.0f} |")
+    print("\n| test | wall [s] | own CPU [s] | processes' CPU [s] |\n|---|---|---|---|")
+    for record in sorted(records, key=lambda record: -record["own"] - record["children"])[:30]:
+        print(f"| {record['test']} | {record['wall']:.1f} | {record['own']:.1f} | {record['children']:.1f} |")
     sys.exit(done.returncode)
 
 

@@ -13,6 +13,12 @@ from pathlib import Path
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("MPLBACKEND", "Agg")
 os.environ.setdefault("LFD_REPORT_STRICT", "1")  # a report section that raises fails the tests (lfd.report.markdown)
+# One BLAS / OpenMP thread in each worker and in every process a test starts (before numpy loads here; the children
+# inherit it): the two workers already keep both cores busy, and a second OpenBLAS thread on the small products of
+# the tests only waits for the first, spinning. In alternating runs of the suite (benchmarks/suite_costs.py), 150-174 s
+# and 278-324 s of CPU with it against 167-201 s and 305-364 s without (README, Testing).
+for _name in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_name, "1")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402

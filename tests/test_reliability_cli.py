@@ -22,7 +22,9 @@ from lfd.report import write_report
 from lfd.report.runs import completeness
 
 LFD = [sys.executable, "-c", "from lfd.cli import main; main()"]
-FAST = ["align=euclidean", "runner.progress=false"]
+#: the settings of the runs whose figures no test here looks at: without the overlay figure (matplotlib's import and
+#: a render, about 0.6 s of CPU a process); the figure's own tests are in test_pipeline.py and test_pipeline_sweep.py
+FAST = ["align=euclidean", "runner.progress=false", "runner.figures=false"]
 #: the kill-and-resume runs: 8 of LASA's 30 shapes (a run's cost is mostly its start; each group adds ~0.1 s of CPU),
 #: enough groups that a signal sent after the first ones lands before the last
 SHAPES = "dataset.shapes=[Angle,BendedLine,CShape,GShape,JShape,Khamesh,Leaf_1,Sshape]"
