@@ -264,6 +264,7 @@ H_METRICS, H_MATH, H_ROSBAG, H_EXPORT = f"{H}metrics.py::", f"{H}math.py::", f"{
 RUNS_PY, CLAIMS_PY, TABLES_PY = "lfd/report/runs.py", "lfd/report/claims.py", "lfd/report/tables.py"
 ROSBAG_PY, ORIENTATION_PY, RETIME_PY = "lfd/datasets/rosbag.py", "lfd/metrics/orientation.py", "lfd/retime.py"
 RESAMPLE_STAGE_PY = "lfd/pipeline/resample.py"
+SAFE_WRITE_PY, SAFE = "lfd/lerobot/safe_write.py", "tests/test_lerobot_safe_export.py::"
 
 HELD_OUT = [
     # issue 25: atomic writes, resume's "done", completeness, a claim's direction, the environment state, pose end
@@ -273,6 +274,14 @@ HELD_OUT = [
             f"{H_RUNNER}test_a_writer_killed_at_random_moments_leaves_one_payload_whole")),
     Mutant("atomic-write-leaves-its-temporary", RUNNER_PY, "            temporary.unlink()", "            pass",
            (f"{H_RUNNER}test_a_write_that_raises_after_it_started_leaves_the_old_file",)),
+    Mutant("export-interrupt-leaves-its-partial-folder", SAFE_WRITE_PY,
+           "            _recover_partials(target, stale=False)\n            raise", "            raise",
+           (f"{SAFE}test_an_interrupt_just_after_the_partial_folder_is_made_leaves_nothing",
+            f"{SAFE}test_an_interrupt_between_the_two_renames_puts_the_previous_dataset_back")),
+    Mutant("export-recovery-drops-the-dataset-moved-aside", SAFE_WRITE_PY,
+           'if not os.path.lexists(target) and (previous / "meta" / "info.json").is_file():', "if False:",
+           (f"{SAFE}test_kill_between_the_two_renames_puts_the_previous_dataset_back",
+            f"{SAFE}test_an_interrupt_between_the_two_renames_puts_the_previous_dataset_back")),
     Mutant("resume-done-on-row-file-alone", RUNNER_PY,
            "            if not all(path.is_file() for path in paths.values()):",
            '            if not paths[f"groups/{file}.json"].is_file():',
