@@ -334,6 +334,7 @@ def main() -> None:
     out = Path(arguments.out).resolve()
     if arguments.report_only:
         timing = json.loads((out / "wall_times.json").read_text())
+        parallel = len(timing["walls"]) >= PARALLEL_REPORT
     else:
         # T1 times DTW, cDTW, FastDTW and SS against each other: it runs after the pool, alone on the machine
         pooled = [experiment for experiment in arguments.only if experiment not in ALONE]
@@ -359,7 +360,7 @@ def main() -> None:
     ]
     report = write_report(out, out=arguments.docs or out, title="lfd: reproduction of the paper's comparisons",
                           preamble="\n".join(lines), filename="reproduction.md" if arguments.docs else "report.md",
-                          parallel=len(walls) >= PARALLEL_REPORT)
+                          parallel=parallel)  # the helpers prepared while the jobs ran, when that was decided
     print(f"reproduce: {total:.0f} s in all; report in {report}")
 
 
